@@ -1,0 +1,46 @@
+//! `overtake`: the native command line of the Overtake sandbox.
+
+#[cfg(not(target_arch = "wasm32"))]
+mod args;
+#[cfg(not(target_arch = "wasm32"))]
+mod author;
+#[cfg(not(target_arch = "wasm32"))]
+mod failure;
+#[cfg(not(target_arch = "wasm32"))]
+mod serve;
+
+#[cfg(not(target_arch = "wasm32"))]
+const USAGE: &str = "\
+usage: overtake <command> [options]
+
+commands:
+  serve [--port N] [--bind ADDR] [--root DIR]   serve the page (default 127.0.0.1:8000, root .)
+  author --layout FILE --out FILE.json          build a track file from a layout of straights and arcs
+  help                                          this text";
+
+#[cfg(not(target_arch = "wasm32"))]
+fn main() {
+    let argv: Vec<String> = std::env::args().skip(1).collect();
+    let Some((command, rest)) = argv.split_first() else {
+        eprintln!("{USAGE}");
+        std::process::exit(args::EXIT_USAGE);
+    };
+    let outcome = match command.as_str() {
+        "serve" => serve::main(rest),
+        "author" => author::main(rest),
+        "help" | "--help" | "-h" => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        other => Err(failure::Failure::usage(format!("unknown command `{other}` (try `overtake help`)"))),
+    };
+    if let Err(failure) = outcome {
+        eprintln!("overtake: {}", failure.message);
+        std::process::exit(failure.code);
+    }
+}
+
+// The CLI is native only; the wasm build of this target exists only because cargo builds every
+// target for `cargo test --target wasm32-unknown-unknown`.
+#[cfg(target_arch = "wasm32")]
+fn main() {}

@@ -1,0 +1,112 @@
+//! The project's own track format: versioned JSON with a column list and one row a point.
+//!
+//! ```json
+//! {"format": "overtake-track", "version": 1, "name": "Oval",
+//!  "source": "how the geometry was made",
+//!  "columns": ["x_m", "y_m", "w_tr_right_m", "w_tr_left_m"],
+//!  "points": [[0.0, -100.0, 6.0, 6.0], ...]}
+//! ```
+//! The loop is stored open (the first point is not repeated) in the driving direction.
+
+use serde::{Deserialize, Serialize};
+
+use super::columns::{self, REQUIRED};
+use super::error::TrackError;
+use super::{RowPlace, Track, TrackRow};
+
+/// Value of the `format` field that marks a project track file.
+pub const FORMAT_TAG: &str = "overtake-track";
+/// Newest format version this build reads and writes.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// The file as stored; see the module docs.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackFile {
+    /// Always [`FORMAT_TAG`].
+    pub format: String,
+    /// Format version, 1..=[`FORMAT_VERSION`].
+    pub version: u32,
+    /// Display name of the circuit.
+    pub name: String,
+    /// How the geometry was made (authoring notes, approximations).
+    #[serde(default)]
+    pub source: String,
+    /// Column names of each row of `points`.
+    pub columns: Vec<String>,
+    /// One row a centreline point, values in the order of `columns`.
+    pub points: Vec<Vec<f64>>,
+}
+
+/// Parses project JSON track text; `file` labels errors.
+pub fn parse(file: &str, text: &str) -> Result<Track, TrackError> {
+    let doc: TrackFile = serde_json::from_str(text)
+        .map_err(|e| TrackError::line(file, e.line(), None, format!("not a valid track file: {e}")))?;
+    if doc.format != FORMAT_TAG {
+        return Err(TrackError::file(
+            file,
+            format!("field format is `{}`, expected `{FORMAT_TAG}`", doc.format),
+        ));
+    }
+    if doc.version == 0 || doc.version > FORMAT_VERSION {
+        return Err(TrackError::file(
+            file,
+            format!("field version is {}, this build reads 1..={FORMAT_VERSION}", doc.version),
+        ));
+    }
+    if doc.name.trim().is_empty() {
+        return Err(TrackError::file(file, "field name is empty"));
+    }
+    if doc.columns != REQUIRED {
+        return Err(TrackError::file(
+            file,
+            format!("field columns is {:?}, expected {:?}", doc.columns, REQUIRED),
+        ));
+    }
+    let mut rows = Vec::with_capacity(doc.points.len());
+    for (index, point) in doc.points.iter().enumerate() {
+        if point.len() != REQUIRED.len() {
+            let missing = REQUIRED.get(point.len()).map(|c| format!(" (missing {c})")).unwrap_or_default();
+            return Err(TrackError::point(
+                file,
+                index,
+                None,
+                format!("expected {} values, found {}{missing}", REQUIRED.len(), point.len()),
+            ));
+        }
+        let mut values = [0.0; 4];
+        for (slot, (&value, column)) in point.iter().zip(REQUIRED).enumerate() {
+            columns::check_value(column, value)
+                .map_err(|why| TrackError::point(file, index, Some(column), why))?;
+            values[slot] = value;
+        }
+        rows.push(TrackRow { values, place: RowPlace::Point(index) });
+    }
+    let source = if doc.source.is_empty() { "overtake track file".to_owned() } else { doc.source };
+    Track::from_rows(file, &doc.name, &source, rows)
+}
+
+/// Serialises `track` in the current format version, one point a line.
+pub fn to_string(track: &Track) -> String {
+    let mut out = String::new();
+    out.push_str(&format!(
+        "{{\n  \"format\": \"{FORMAT_TAG}\",\n  \"version\": {FORMAT_VERSION},\n  \"name\": {},\n  \"source\": {},\n  \"columns\": {},\n  \"points\": [\n",
+        serde_json::to_string(track.name()).expect("strings serialise"),
+        serde_json::to_string(track.source()).expect("strings serialise"),
+        serde_json::to_string(&REQUIRED).expect("strings serialise"),
+    ));
+    let n = track.len();
+    for i in 0..n {
+        let p = track.centerline().points()[i];
+        let sep = if i + 1 < n { "," } else { "" };
+        out.push_str(&format!(
+            "    [{:.3}, {:.3}, {:.3}, {:.3}]{sep}\n",
+            p.x,
+            p.y,
+            track.w_right()[i],
+            track.w_left()[i]
+        ));
+    }
+    out.push_str("  ]\n}\n");
+    out
+}

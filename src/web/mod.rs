@@ -1,0 +1,114 @@
+//! The wasm-bindgen API the page calls: load tracks, size the canvas, draw.
+//!
+//! A thin shell over the library: parsing and geometry live in `track`, the drawing in
+//! [`render`]. Errors come back to JavaScript as `Error` objects whose message names the
+//! file, line and column; a failed load leaves the current track untouched.
+
+mod render;
+
+use glam::DVec2;
+use wasm_bindgen::prelude::*;
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
+
+use crate::track::Track;
+use crate::view::ViewTransform;
+pub use render::Theme;
+
+/// Free canvas border around the drawn track, CSS pixels.
+const MARGIN_CSS_PX: f64 = 16.0;
+
+/// The sandbox behind one canvas: the loaded track and how it is drawn.
+#[wasm_bindgen]
+pub struct Sandbox {
+    canvas: HtmlCanvasElement,
+    ctx: CanvasRenderingContext2d,
+    track: Option<Track>,
+    device_pixel_ratio: f64,
+    theme: Theme,
+}
+
+#[wasm_bindgen]
+impl Sandbox {
+    /// Binds to `canvas`; fails if it has no 2D context.
+    #[wasm_bindgen(constructor)]
+    pub fn new(canvas: HtmlCanvasElement) -> Result<Sandbox, JsError> {
+        let ctx = canvas
+            .get_context("2d")
+            .map_err(|_| JsError::new("canvas: getContext('2d') threw"))?
+            .ok_or_else(|| JsError::new("canvas: no 2D context available"))?
+            .dyn_into::<CanvasRenderingContext2d>()
+            .map_err(|_| JsError::new("canvas: context is not a CanvasRenderingContext2d"))?;
+        Ok(Sandbox { canvas, ctx, track: None, device_pixel_ratio: 1.0, theme: Theme::Light })
+    }
+
+    /// Parses `text` (project JSON or racetrack-database CSV) labelled `file` and makes it the
+    /// current track. On error the current track stays and the error names file, line, column.
+    #[wasm_bindgen(js_name = loadTrack)]
+    pub fn load_track(&mut self, file: &str, text: &str) -> Result<(), JsError> {
+        let track = Track::parse(file, text).map_err(|e| JsError::new(&e.to_string()))?;
+        self.track = Some(track);
+        Ok(())
+    }
+
+    /// Name of the current track, or an empty string before the first load.
+    #[wasm_bindgen(js_name = trackName)]
+    pub fn track_name(&self) -> String {
+        self.track.as_ref().map(|t| t.name().to_owned()).unwrap_or_default()
+    }
+
+    /// Centreline length of the current track, m (0 before the first load).
+    #[wasm_bindgen(js_name = trackLength)]
+    pub fn track_length(&self) -> f64 {
+        self.track.as_ref().map_or(0.0, Track::length)
+    }
+
+    /// Sets the canvas backing store to `css_width` × `css_height` CSS px at `device_pixel_ratio`
+    /// device px per CSS px, so lines stay sharp on HiDPI screens.
+    pub fn resize(&mut self, css_width: f64, css_height: f64, device_pixel_ratio: f64) {
+        let dpr =
+            if device_pixel_ratio.is_finite() && device_pixel_ratio > 0.0 { device_pixel_ratio } else { 1.0 };
+        self.device_pixel_ratio = dpr;
+        self.canvas.set_width((css_width.max(1.0) * dpr).round() as u32);
+        self.canvas.set_height((css_height.max(1.0) * dpr).round() as u32);
+    }
+
+    /// Chooses the colour scheme: dark when `dark` is true.
+    #[wasm_bindgen(js_name = setDarkTheme)]
+    pub fn set_dark_theme(&mut self, dark: bool) {
+        self.theme = if dark { Theme::Dark } else { Theme::Light };
+    }
+
+    /// Draws the current track (or only the background before the first load).
+    pub fn render(&self) {
+        render::clear(&self.ctx, self.size_px(), self.theme);
+        if let (Some(track), Some(view)) = (&self.track, self.view()) {
+            render::track(&self.ctx, track, &view, self.device_pixel_ratio, self.theme);
+        }
+    }
+
+    /// Device-pixel positions `[x0, y0, x1, y1, ...]` of `count` evenly spaced points on the
+    /// left and then the right edge as drawn; the page tests read pixels there.
+    #[wasm_bindgen(js_name = edgeProbePoints)]
+    pub fn edge_probe_points(&self, count: usize) -> Vec<f64> {
+        let (Some(track), Some(view)) = (&self.track, self.view()) else { return Vec::new() };
+        let mut out = Vec::with_capacity(4 * count);
+        for edge in [track.left_edge(), track.right_edge()] {
+            for k in 0..count {
+                let p = view.to_px(edge[k * edge.len() / count.max(1)]);
+                out.extend([p.x, p.y]);
+            }
+        }
+        out
+    }
+}
+
+impl Sandbox {
+    fn size_px(&self) -> DVec2 {
+        DVec2::new(f64::from(self.canvas.width()), f64::from(self.canvas.height()))
+    }
+
+    fn view(&self) -> Option<ViewTransform> {
+        let track = self.track.as_ref()?;
+        Some(ViewTransform::fit(track.bounds(), self.size_px(), MARGIN_CSS_PX * self.device_pixel_ratio))
+    }
+}

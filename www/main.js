@@ -1,0 +1,120 @@
+// Page shell: loads the wasm module, wires the controls to the Sandbox and exposes test hooks.
+// All text from files or errors goes through textContent, never innerHTML.
+import init, { Sandbox } from './pkg/overtake.js';
+
+const $ = (id) => document.getElementById(id);
+const errorBox = $('error');
+const trackSelect = $('track-select');
+
+function showError(message) {
+  errorBox.textContent = message;
+  errorBox.hidden = false;
+}
+
+function clearError() {
+  errorBox.textContent = '';
+  errorBox.hidden = true;
+}
+
+async function fetchText(path) {
+  const response = await fetch(path);
+  if (!response.ok) throw new Error(`${path}: could not be loaded (HTTP ${response.status})`);
+  return response.text();
+}
+
+async function start() {
+  await init();
+  const sandbox = new Sandbox($('view'));
+  let currentFile = null;
+
+  const render = () => sandbox.render();
+  const updateInfo = () => {
+    $('track-info').textContent = `${sandbox.trackName()} · ${(sandbox.trackLength() / 1000).toFixed(3)} km`;
+  };
+
+  // Loads track text; on failure shows the error and keeps the track that was drawn.
+  const loadTrackText = (label, text) => {
+    try {
+      sandbox.loadTrack(label, text);
+    } catch (error) {
+      showError(error.message ?? String(error));
+      return false;
+    }
+    clearError();
+    updateInfo();
+    render();
+    return true;
+  };
+
+  const selectTrack = async (file) => {
+    let ok = false;
+    try {
+      ok = loadTrackText(`tracks/${file}`, await fetchText(`tracks/${file}`));
+    } catch (error) {
+      showError(error.message);
+    }
+    if (ok) currentFile = file;
+    trackSelect.value = currentFile ?? '';
+    return ok;
+  };
+
+  const loadFile = async (file) => loadTrackText(file.name, await file.text());
+
+  const dark = window.matchMedia('(prefers-color-scheme: dark)');
+  sandbox.setDarkTheme(dark.matches);
+  dark.addEventListener('change', (event) => {
+    sandbox.setDarkTheme(event.matches);
+    render();
+  });
+
+  const stage = $('stage');
+  const resize = () => {
+    sandbox.resize(stage.clientWidth, stage.clientHeight, window.devicePixelRatio || 1);
+    render();
+  };
+  new ResizeObserver(resize).observe(stage);
+  resize();
+
+  trackSelect.addEventListener('change', () => selectTrack(trackSelect.value));
+  $('track-file').addEventListener('change', async (event) => {
+    const [file] = event.target.files;
+    if (file) await loadFile(file);
+    event.target.value = '';
+  });
+  stage.addEventListener('dragover', (event) => {
+    event.preventDefault();
+    stage.classList.add('dragging');
+  });
+  stage.addEventListener('dragleave', () => stage.classList.remove('dragging'));
+  stage.addEventListener('drop', async (event) => {
+    event.preventDefault();
+    stage.classList.remove('dragging');
+    const [file] = event.dataTransfer.files;
+    if (file) await loadFile(file);
+  });
+
+  const index = JSON.parse(await fetchText('tracks/index.json'));
+  for (const entry of index.tracks) {
+    const option = document.createElement('option');
+    option.value = entry.file;
+    option.textContent = entry.name;
+    trackSelect.append(option);
+  }
+  trackSelect.disabled = false;
+  await selectTrack(index.tracks[0].file);
+
+  // Test hooks (used by tests/page): read-only views plus the same actions the controls take.
+  window.overtake = {
+    track: () => ({ name: sandbox.trackName(), length_m: sandbox.trackLength(), file: currentFile }),
+    edgeProbePoints: (count) => Array.from(sandbox.edgeProbePoints(count)),
+    selectTrack,
+    loadTrackText,
+  };
+  $('loading').hidden = true;
+  window.__ready = true;
+}
+
+start().catch((error) => {
+  $('loading').textContent = `Overtake could not start: ${error.message ?? error}`;
+  console.error(error);
+});
