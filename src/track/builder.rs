@@ -10,7 +10,7 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-use super::{RowPlace, Track, TrackError, TrackRow};
+use super::{RowPlace, Track, TrackError, TrackRow, columns};
 
 /// A layout: segments driven in order from the start/finish line at the origin, heading +x.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -47,6 +47,10 @@ pub struct Segment {
     /// Track width on this segment, m; defaults to the layout's.
     #[serde(default)]
     pub width_m: Option<f64>,
+    /// Banking at the middle of this segment, degrees, positive when the left edge is higher;
+    /// linear between segment middles. A layout with no banking anywhere is flat (2D).
+    #[serde(default)]
+    pub bank_deg: Option<f64>,
 }
 
 /// How much the closing steps changed the description.
@@ -81,6 +85,11 @@ pub fn build(file: &str, layout: &Layout) -> Result<(Track, Closure), TrackError
         };
         if !(width.is_finite() && width > 0.0) {
             return Err(bad(format!("{name}: width_m {width} must be positive")));
+        }
+        if let Some(bank) = seg.bank_deg
+            && !(bank.is_finite() && bank.abs() <= 45.0)
+        {
+            return Err(bad(format!("{name}: bank_deg {bank} must be within ±45")));
         }
         pieces.push(match (seg.straight_m, seg.radius_m, seg.turn_deg) {
             (Some(length), None, None) if length.is_finite() && length > 0.0 => {
@@ -128,7 +137,10 @@ pub fn build(file: &str, layout: &Layout) -> Result<(Track, Closure), TrackError
             }
         }
     }
-    let rows = sample(&pieces, layout.spacing_m);
+    let mut rows = sample(&pieces, layout.spacing_m);
+    if layout.segments.iter().any(|seg| seg.bank_deg.is_some()) {
+        apply_banking(&mut rows, &pieces, &layout.segments);
+    }
     let closure = Closure {
         angle_scale,
         max_straight_change_m: changes.iter().fold(0.0, |m: f64, c| m.max(c.abs())),
@@ -211,10 +223,9 @@ fn sample(pieces: &[Piece], spacing: f64) -> Vec<TrackRow> {
                 Piece::Arc { radius, turn, .. } => pos + arc_offset(heading, radius, turn * u),
             };
             let index = rows.len();
-            rows.push(TrackRow {
-                values: [point.x, point.y, width * 0.5, width * 0.5],
-                place: RowPlace::Point(index),
-            });
+            let mut row = TrackRow::new(RowPlace::Point(index));
+            row.values[..4].copy_from_slice(&[point.x, point.y, width * 0.5, width * 0.5]);
+            rows.push(row);
         }
         match *p {
             Piece::Straight { length, .. } => {
@@ -227,4 +238,41 @@ fn sample(pieces: &[Piece], spacing: f64) -> Vec<TrackRow> {
         }
     }
     rows
+}
+
+fn piece_length(p: &Piece) -> f64 {
+    match *p {
+        Piece::Straight { length, .. } => length,
+        Piece::Arc { radius, turn, .. } => radius * turn.abs(),
+    }
+}
+
+/// Sets every row's banking by linear interpolation between segment middles (periodic).
+fn apply_banking(rows: &mut [TrackRow], pieces: &[Piece], segments: &[Segment]) {
+    let mut middles = Vec::with_capacity(pieces.len());
+    let mut start = 0.0;
+    for (p, seg) in pieces.iter().zip(segments) {
+        let len = piece_length(p);
+        middles.push((start + 0.5 * len, seg.bank_deg.unwrap_or(0.0).to_radians()));
+        start += len;
+    }
+    let total = start;
+    let mut s = 0.0;
+    for i in 0..rows.len() {
+        if i > 0 {
+            s += rows[i].pos().distance(rows[i - 1].pos());
+        }
+        let k = middles.partition_point(|&(m, _)| m <= s);
+        let (a, b) = if k == 0 {
+            let (m, v) = middles[middles.len() - 1];
+            ((m - total, v), middles[0])
+        } else if k == middles.len() {
+            let (m, v) = middles[0];
+            (middles[k - 1], (m + total, v))
+        } else {
+            (middles[k - 1], middles[k])
+        };
+        let bank = a.1 + (b.1 - a.1) * (s - a.0) / (b.0 - a.0);
+        rows[i].set(columns::BANK, bank);
+    }
 }

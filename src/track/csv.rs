@@ -1,5 +1,6 @@
 //! The racetrack-database CSV format: `# x_m,y_m,w_tr_right_m,w_tr_left_m`, one centreline
-//! point a line, a closed loop stored open, in the driving direction.
+//! point a line, a closed loop stored open, in the driving direction. The optional 3D columns
+//! `z_m`, `pitch_rad`, `bank_rad` may follow in the header.
 
 use super::columns::{self, REQUIRED};
 use super::error::TrackError;
@@ -18,7 +19,10 @@ pub fn parse(file: &str, name: &str, text: &str) -> Result<Track, TrackError> {
         if let Some(comment) = line.strip_prefix('#') {
             // Only a comment before the first data row can be the header.
             if header.is_none() && rows.is_empty() && comment.contains(columns::X) {
-                header = Some(parse_header(file, line_no, comment)?);
+                let names: Vec<String> = comment.split(',').map(|c| c.trim().to_owned()).collect();
+                columns::check_list(&names)
+                    .map_err(|(column, why)| TrackError::line(file, line_no, Some(&column), why))?;
+                header = Some(names);
             }
             continue;
         }
@@ -28,44 +32,27 @@ pub fn parse(file: &str, name: &str, text: &str) -> Result<Track, TrackError> {
         };
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
         if cells.len() != names.len() {
-            let missing = names.get(cells.len()).map(|c| format!(" (missing {c})")).unwrap_or_default();
+            let detail = match names.get(cells.len()) {
+                Some(missing) => format!(" (missing {missing})"),
+                None => format!(" (extra value `{}`)", cells[names.len()]),
+            };
             return Err(TrackError::line(
                 file,
                 line_no,
                 None,
-                format!("expected {} columns, found {}{missing}", names.len(), cells.len()),
+                format!("expected {} columns, found {}{detail}", names.len(), cells.len()),
             ));
         }
-        let mut row = [0.0; 4];
+        let mut row = TrackRow::new(RowPlace::Line(line_no));
         for (cell, column) in cells.iter().zip(&names) {
             let value: f64 = cell.parse().map_err(|_| {
                 TrackError::line(file, line_no, Some(column), format!("value `{cell}` is not a number"))
             })?;
             columns::check_value(column, value)
                 .map_err(|why| TrackError::line(file, line_no, Some(column), why))?;
-            if let Some(slot) = REQUIRED.iter().position(|r| r == column) {
-                row[slot] = value;
-            }
+            row.set(column, value);
         }
-        rows.push(TrackRow { values: row, place: RowPlace::Line(line_no) });
+        rows.push(row);
     }
     Track::from_rows(file, name, "racetrack-database CSV", rows)
-}
-
-fn parse_header(file: &str, line_no: usize, comment: &str) -> Result<Vec<String>, TrackError> {
-    let names: Vec<String> = comment.split(',').map(|c| c.trim().to_owned()).collect();
-    for required in REQUIRED {
-        if !names.iter().any(|n| n == required) {
-            return Err(TrackError::line(
-                file,
-                line_no,
-                Some(required),
-                format!("header lacks the column {required} (found: {})", names.join(",")),
-            ));
-        }
-    }
-    if let Some(unknown) = names.iter().find(|n| !REQUIRED.contains(&n.as_str())) {
-        return Err(TrackError::line(file, line_no, Some(unknown), format!("unknown column `{unknown}`")));
-    }
-    Ok(names)
 }

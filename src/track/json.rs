@@ -57,55 +57,56 @@ pub fn parse(file: &str, text: &str) -> Result<Track, TrackError> {
     if doc.name.trim().is_empty() {
         return Err(TrackError::file(file, "field name is empty"));
     }
-    if doc.columns != REQUIRED {
-        return Err(TrackError::file(
-            file,
-            format!("field columns is {:?}, expected {:?}", doc.columns, REQUIRED),
-        ));
-    }
+    columns::check_list(&doc.columns).map_err(|(_, why)| TrackError::file(file, format!("field columns: {why}")))?;
     let mut rows = Vec::with_capacity(doc.points.len());
     for (index, point) in doc.points.iter().enumerate() {
-        if point.len() != REQUIRED.len() {
-            let missing = REQUIRED.get(point.len()).map(|c| format!(" (missing {c})")).unwrap_or_default();
+        if point.len() != doc.columns.len() {
+            let detail = match doc.columns.get(point.len()) {
+                Some(missing) => format!(" (missing {missing})"),
+                None => " (more values than columns)".to_owned(),
+            };
             return Err(TrackError::point(
                 file,
                 index,
                 None,
-                format!("expected {} values, found {}{missing}", REQUIRED.len(), point.len()),
+                format!("expected {} values, found {}{detail}", doc.columns.len(), point.len()),
             ));
         }
-        let mut values = [0.0; 4];
-        for (slot, (&value, column)) in point.iter().zip(REQUIRED).enumerate() {
-            columns::check_value(column, value)
-                .map_err(|why| TrackError::point(file, index, Some(column), why))?;
-            values[slot] = value;
+        let mut row = TrackRow::new(RowPlace::Point(index));
+        for (&value, column) in point.iter().zip(&doc.columns) {
+            columns::check_value(column, value).map_err(|why| TrackError::point(file, index, Some(column), why))?;
+            row.set(column, value);
         }
-        rows.push(TrackRow { values, place: RowPlace::Point(index) });
+        rows.push(row);
     }
     let source = if doc.source.is_empty() { "overtake track file".to_owned() } else { doc.source };
     Track::from_rows(file, &doc.name, &source, rows)
 }
 
-/// Serialises `track` in the current format version, one point a line.
+/// Serialises `track` in the current format version, one point a line (mm resolution, and
+/// µrad for angles). The 3D columns are written only for tracks that have them.
 pub fn to_string(track: &Track) -> String {
-    let mut out = String::new();
-    out.push_str(&format!(
+    let relief = track.relief_rows();
+    let mut names: Vec<&str> = REQUIRED.to_vec();
+    if relief.is_some() {
+        names.extend([columns::Z, columns::PITCH, columns::BANK]);
+    }
+    let quoted = |text: &str| serde_json::to_string(text).expect("strings serialise");
+    let mut out = format!(
         "{{\n  \"format\": \"{FORMAT_TAG}\",\n  \"version\": {FORMAT_VERSION},\n  \"name\": {},\n  \"source\": {},\n  \"columns\": {},\n  \"points\": [\n",
-        serde_json::to_string(track.name()).expect("strings serialise"),
-        serde_json::to_string(track.source()).expect("strings serialise"),
-        serde_json::to_string(&REQUIRED).expect("strings serialise"),
-    ));
+        quoted(track.name()),
+        quoted(track.source()),
+        serde_json::to_string(&names).expect("strings serialise"),
+    );
     let n = track.len();
     for i in 0..n {
         let p = track.centerline().points()[i];
-        let sep = if i + 1 < n { "," } else { "" };
-        out.push_str(&format!(
-            "    [{:.3}, {:.3}, {:.3}, {:.3}]{sep}\n",
-            p.x,
-            p.y,
-            track.w_right()[i],
-            track.w_left()[i]
-        ));
+        out.push_str(&format!("    [{:.3}, {:.3}, {:.3}, {:.3}", p.x, p.y, track.w_right()[i], track.w_left()[i]));
+        if let Some(rows) = relief {
+            let [z, pitch, bank] = rows[i];
+            out.push_str(&format!(", {z:.3}, {pitch:.6}, {bank:.6}"));
+        }
+        out.push_str(if i + 1 < n { "],\n" } else { "]\n" });
     }
     out.push_str("  ]\n}\n");
     out

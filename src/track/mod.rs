@@ -1,21 +1,29 @@
-//! Race tracks: a closed centreline with left and right widths, loaded from the project's own
-//! JSON format or from racetrack-database CSV.
+//! Race tracks: a closed centreline with left and right widths and optional 3D relief, loaded
+//! from the project's own JSON format, racetrack-database CSV or the smoothed 3D CSV.
+//!
+//! Every format ends in the same [`Track`]: the raw points (for drawing and saving) and a smooth
+//! arc-length line ([`SmoothLoop`]) that every query uses. `s` is the arc length of the
+//! horizontal projection of the centreline; on slopes up to 12° it differs from the 3D arc
+//! length by less than 2.2 %.
 
 pub mod builder;
 pub mod columns;
 mod csv;
+mod csv3d;
+mod edges;
 mod error;
 pub mod json;
+pub mod raceline;
 
 use glam::DVec2;
 
-use crate::geometry::{Bounds, ClosedPolyline};
+use crate::geometry::{Bounds, ClosedPolyline, PeriodicLinear, PeriodicSpline, SmoothLoop};
 pub use error::{Location, TrackError};
 
 /// Points closer than this are treated as the same place, m.
 const SAME_POINT_M: f64 = 1e-6;
 
-/// A closed race track: centreline in the driving direction and the distances to each edge.
+/// A closed race track: centreline in the driving direction, distances to each edge, relief.
 #[derive(Clone, Debug)]
 pub struct Track {
     name: String,
@@ -23,6 +31,36 @@ pub struct Track {
     centerline: ClosedPolyline,
     w_right: Vec<f64>,
     w_left: Vec<f64>,
+    relief_rows: Option<Vec<[f64; 3]>>,
+    line: SmoothLoop,
+    w_right_at: PeriodicLinear,
+    w_left_at: PeriodicLinear,
+    relief: Option<Relief>,
+}
+
+/// Splines of elevation, pitch and banking over s.
+#[derive(Clone, Debug)]
+struct Relief {
+    z: PeriodicSpline,
+    pitch: PeriodicSpline,
+    bank: PeriodicSpline,
+}
+
+/// The road's 3D attitude at one arc length, and the angular rates of the road frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Attitude {
+    /// Elevation, m.
+    pub z: f64,
+    /// Pitch μ, rad, positive downhill.
+    pub pitch: f64,
+    /// Banking φ, rad, positive when the left edge is higher.
+    pub bank: f64,
+    /// Road-frame roll rate per metre, Ω_x = φ' − sin μ·θ', rad/m.
+    pub omega_x: f64,
+    /// Road-frame pitch rate per metre, Ω_y = cos φ·μ' + sin φ·cos μ·θ', rad/m.
+    pub omega_y: f64,
+    /// Road-frame yaw rate per metre (in-plane curvature), Ω_z = −sin φ·μ' + cos φ·cos μ·θ', rad/m.
+    pub omega_z: f64,
 }
 
 /// Where a parsed row came from, so validation errors can point at it.
@@ -32,11 +70,30 @@ enum RowPlace {
     Point(usize),
 }
 
-/// One parsed centreline row: x, y, right width, left width (m) and its place in the file.
+/// One parsed centreline row: values by [`columns::ALL`] slot, which 3D slots were given, and
+/// where the row came from.
 #[derive(Clone, Copy, Debug)]
 struct TrackRow {
-    values: [f64; 4],
+    values: [f64; 7],
+    has_relief: bool,
     place: RowPlace,
+}
+
+impl TrackRow {
+    fn new(place: RowPlace) -> TrackRow {
+        TrackRow { values: [0.0; 7], has_relief: false, place }
+    }
+
+    fn set(&mut self, column: &str, value: f64) {
+        if let Some(slot) = columns::slot(column) {
+            self.values[slot] = value;
+            self.has_relief |= slot >= columns::REQUIRED.len();
+        }
+    }
+
+    fn pos(&self) -> DVec2 {
+        DVec2::new(self.values[0], self.values[1])
+    }
 }
 
 impl RowPlace {
@@ -50,11 +107,14 @@ impl RowPlace {
 
 impl Track {
     /// Parses track text, choosing the format by content: JSON (project format) when it starts
-    /// with `{`, racetrack-database CSV otherwise. `file` labels errors and, for CSV, its stem
-    /// becomes the track name.
+    /// with `{`, the smoothed 3D CSV when its header starts with `s_m`, racetrack-database CSV
+    /// otherwise. `file` labels errors and, for CSV, its stem becomes the track name.
     pub fn parse(file: &str, text: &str) -> Result<Track, TrackError> {
+        let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
         if text.trim_start().starts_with('{') {
             json::parse(file, text)
+        } else if csv3d::is_header(first) {
+            csv3d::parse(file, file_stem(file), text)
         } else {
             csv::parse(file, file_stem(file), text)
         }
@@ -71,7 +131,7 @@ impl Track {
 
     fn from_rows(file: &str, name: &str, source: &str, mut rows: Vec<TrackRow>) -> Result<Track, TrackError> {
         // Some tools store the loop closed; the project stores it open.
-        if rows.len() > 1 && same_point(&rows[0], &rows[rows.len() - 1]) {
+        if rows.len() > 1 && rows[0].pos().distance(rows[rows.len() - 1].pos()) < SAME_POINT_M {
             rows.pop();
         }
         if rows.len() < columns::MIN_POINTS {
@@ -81,20 +141,43 @@ impl Track {
             ));
         }
         for pair in rows.windows(2) {
-            if same_point(&pair[0], &pair[1]) {
+            if pair[0].pos().distance(pair[1].pos()) < SAME_POINT_M {
                 let [x, y, ..] = pair[1].values;
-                return Err(pair[1]
-                    .place
-                    .error(file, format!("point ({x}, {y}) repeats the previous point")));
+                return Err(pair[1].place.error(file, format!("point ({x}, {y}) repeats the previous point")));
             }
         }
-        let points = rows.iter().map(|r| DVec2::new(r.values[0], r.values[1])).collect();
+        let points: Vec<DVec2> = rows.iter().map(TrackRow::pos).collect();
+        let w_right: Vec<f64> = rows.iter().map(|r| r.values[2]).collect();
+        let w_left: Vec<f64> = rows.iter().map(|r| r.values[3]).collect();
+        let centerline = ClosedPolyline::new(points);
+        let places: Vec<RowPlace> = rows.iter().map(|r| r.place).collect();
+        edges::check(&centerline, &w_right, &w_left)
+            .map_err(|problem| places[problem.index].error(file, problem.message))?;
+
+        let line = SmoothLoop::through(centerline.points());
+        let length = line.length();
+        let knots = line.input_s().to_vec();
+        let relief_rows: Option<Vec<[f64; 3]>> =
+            rows.iter().any(|r| r.has_relief).then(|| rows.iter().map(|r| [r.values[4], r.values[5], r.values[6]]).collect());
+        let relief = relief_rows.as_ref().map(|rr| {
+            let column = |k: usize| rr.iter().map(|r| r[k]).collect::<Vec<f64>>();
+            Relief {
+                z: PeriodicSpline::new(knots.clone(), &column(0), length),
+                pitch: PeriodicSpline::new(knots.clone(), &column(1), length),
+                bank: PeriodicSpline::new(knots.clone(), &column(2), length),
+            }
+        });
         Ok(Track {
             name: name.to_owned(),
             source: source.to_owned(),
-            centerline: ClosedPolyline::new(points),
-            w_right: rows.iter().map(|r| r.values[2]).collect(),
-            w_left: rows.iter().map(|r| r.values[3]).collect(),
+            w_right_at: PeriodicLinear::new(knots.clone(), w_right.clone(), length),
+            w_left_at: PeriodicLinear::new(knots, w_left.clone(), length),
+            centerline,
+            w_right,
+            w_left,
+            relief_rows,
+            line,
+            relief,
         })
     }
 
@@ -108,7 +191,7 @@ impl Track {
         &self.source
     }
 
-    /// Number of centreline points.
+    /// Number of centreline points as loaded.
     pub fn len(&self) -> usize {
         self.centerline.len()
     }
@@ -118,45 +201,85 @@ impl Track {
         self.centerline.is_empty()
     }
 
-    /// The centreline loop, m.
+    /// The centreline points as loaded, as a closed polyline, m.
     pub fn centerline(&self) -> &ClosedPolyline {
         &self.centerline
     }
 
-    /// Centreline length, m.
-    pub fn length(&self) -> f64 {
-        self.centerline.length()
+    /// The smooth arc-length centreline every query uses.
+    pub fn line(&self) -> &SmoothLoop {
+        &self.line
     }
 
-    /// Distance from centreline to the right edge at each point, m.
+    /// Lap length along the smooth centreline, m.
+    pub fn length(&self) -> f64 {
+        self.line.length()
+    }
+
+    /// Loaded right widths, one per centreline point, m.
     pub fn w_right(&self) -> &[f64] {
         &self.w_right
     }
 
-    /// Distance from centreline to the left edge at each point, m.
+    /// Loaded left widths, one per centreline point, m.
     pub fn w_left(&self) -> &[f64] {
         &self.w_left
     }
 
-    /// Left edge points (left of the driving direction), m.
+    /// Distance from the centreline to the right edge at arc length `s`, m.
+    pub fn w_right_at(&self, s: f64) -> f64 {
+        self.w_right_at.value(s)
+    }
+
+    /// Distance from the centreline to the left edge at arc length `s`, m.
+    pub fn w_left_at(&self, s: f64) -> f64 {
+        self.w_left_at.value(s)
+    }
+
+    /// Whether the track has elevation, pitch or banking data.
+    pub fn is_3d(&self) -> bool {
+        self.relief.is_some()
+    }
+
+    /// Loaded (z, pitch, bank) per centreline point for 3D tracks (m, rad, rad).
+    pub fn relief_rows(&self) -> Option<&[[f64; 3]]> {
+        self.relief_rows.as_deref()
+    }
+
+    /// The road's attitude and angular rates at arc length `s`; flat tracks give zero angles
+    /// and Ω_z equal to the centreline curvature.
+    pub fn attitude(&self, s: f64) -> Attitude {
+        let kappa = self.line.at(s).kappa;
+        let Some(relief) = &self.relief else {
+            return Attitude { omega_z: kappa, ..Attitude::default() };
+        };
+        let (pitch, bank) = (relief.pitch.eval(s), relief.bank.eval(s));
+        let (mu, phi) = (pitch.value, bank.value);
+        let (dmu, dphi, dtheta) = (pitch.d1, bank.d1, kappa);
+        Attitude {
+            z: relief.z.value(s),
+            pitch: mu,
+            bank: phi,
+            omega_x: dphi - libm::sin(mu) * dtheta,
+            omega_y: libm::cos(phi) * dmu + libm::sin(phi) * libm::cos(mu) * dtheta,
+            omega_z: -libm::sin(phi) * dmu + libm::cos(phi) * libm::cos(mu) * dtheta,
+        }
+    }
+
+    /// Left edge points (left of the driving direction), one per loaded point, m.
     pub fn left_edge(&self) -> Vec<DVec2> {
-        (0..self.len())
-            .map(|i| self.centerline.points()[i] + self.centerline.left_normal(i) * self.w_left[i])
-            .collect()
+        edges::offset(&self.centerline, &self.w_left, 1.0)
     }
 
-    /// Right edge points, m.
+    /// Right edge points, one per loaded point, m.
     pub fn right_edge(&self) -> Vec<DVec2> {
-        (0..self.len())
-            .map(|i| self.centerline.points()[i] - self.centerline.left_normal(i) * self.w_right[i])
-            .collect()
+        edges::offset(&self.centerline, &self.w_right, -1.0)
     }
 
-    /// The start/finish line across the track at point 0: (right end, left end), m.
+    /// The start/finish line across the track at s = 0: (right end, left end), m.
     pub fn start_line(&self) -> (DVec2, DVec2) {
-        let p = self.centerline.points()[0];
-        let n = self.centerline.left_normal(0);
-        (p - n * self.w_right[0], p + n * self.w_left[0])
+        let p = self.line.at(0.0);
+        (p.pos - p.normal() * self.w_right_at(0.0), p.pos + p.normal() * self.w_left_at(0.0))
     }
 
     /// Bounding box of both edges, m.
@@ -164,11 +287,6 @@ impl Track {
         let edges = self.left_edge().into_iter().chain(self.right_edge());
         Bounds::around(edges).expect("a track is never empty")
     }
-}
-
-fn same_point(a: &TrackRow, b: &TrackRow) -> bool {
-    let (pa, pb) = (DVec2::new(a.values[0], a.values[1]), DVec2::new(b.values[0], b.values[1]));
-    pa.distance(pb) < SAME_POINT_M
 }
 
 /// The file name without folders and extension, used as the name of a CSV track.

@@ -1,0 +1,1 @@
+//! Minimum-curvature raceline (work in progress).
