@@ -4,8 +4,10 @@
 //! Module dependencies point one way: `geometry` ← `track` ← (planner, sim, rl) ← `web` / the CLI.
 //! Units are SI throughout (m, s, rad, m/s, m/s²).
 
+pub mod dynamics;
 pub mod geometry;
 pub mod track;
+pub mod vehicle;
 pub mod view;
 
 #[cfg(target_arch = "wasm32")]

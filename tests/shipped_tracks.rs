@@ -44,3 +44,35 @@ fn index_lists_only_loadable_tracks() {
         assert_eq!(track.name(), entry["name"].as_str().unwrap());
     }
 }
+
+#[test]
+fn the_banked_oval_is_faster_through_its_turns_than_the_same_oval_flat() {
+    let path = root().join("tracks/layouts/banked_oval.json");
+    let mut layout: builder::Layout = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let (banked, _) = builder::build("banked", &layout).unwrap();
+    for segment in &mut layout.segments {
+        segment.bank_deg = None;
+    }
+    let (flat, _) = builder::build("flat", &layout).unwrap();
+    assert!(banked.is_3d() && !flat.is_3d());
+    let vehicle = overtake::vehicle::Vehicle::ego_preset();
+    let profile = |track: &Track| {
+        let samples = overtake::track::speed_profile::samples_along(track.line(), track, 2.0);
+        overtake::track::speed_profile::compute(&samples, &vehicle)
+    };
+    let (b, f) = (profile(&banked), profile(&flat));
+    // 20° banking on a 200 m turn: gravity carries g·sin 20° of the lateral load and the
+    // centripetal part presses the car into the road.
+    assert!(b.v_min() > 1.1 * f.v_min(), "banked {} vs flat {} m/s", b.v_min(), f.v_min());
+    assert!(b.lap_time_s < f.lap_time_s);
+}
+
+#[test]
+fn approximate_circuits_are_within_two_percent_of_the_real_lengths() {
+    for (file, official_m) in [("yas_marina.json", 5554.0), ("monza.json", 5793.0)] {
+        let track = Track::load(&root().join("tracks").join(file)).unwrap();
+        let rel = track.length() / official_m - 1.0;
+        assert!(rel.abs() < 0.02, "{file}: {:.1} m is {:+.2} % off", track.length(), rel * 100.0);
+        assert!(track.source().starts_with("APPROXIMATE"), "{file} must say it is approximate");
+    }
+}

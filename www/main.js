@@ -29,7 +29,11 @@ async function start() {
 
   const render = () => sandbox.render();
   const updateInfo = () => {
-    $('track-info').textContent = `${sandbox.trackName()} · ${(sandbox.trackLength() / 1000).toFixed(3)} km`;
+    const lap = sandbox.racelineLapTime();
+    const problem = sandbox.racelineProblem();
+    const parts = [sandbox.trackName(), `${(sandbox.trackLength() / 1000).toFixed(3)} km`];
+    parts.push(problem ? `no raceline: ${problem}` : `raceline lap ${lap.toFixed(2)} s`);
+    $('track-info').textContent = parts.join(' · ');
   };
 
   // Loads track text; on failure shows the error and keeps the track that was drawn.
@@ -105,8 +109,15 @@ async function start() {
 
   // Test hooks (used by tests/page): read-only views plus the same actions the controls take.
   window.overtake = {
-    track: () => ({ name: sandbox.trackName(), length_m: sandbox.trackLength(), file: currentFile }),
+    track: () => ({
+      name: sandbox.trackName(),
+      length_m: sandbox.trackLength(),
+      file: currentFile,
+      raceline_lap_time_s: sandbox.racelineLapTime(),
+      raceline_problem: sandbox.racelineProblem(),
+    }),
     edgeProbePoints: (count) => Array.from(sandbox.edgeProbePoints(count)),
+    racelineProbe: (count) => Array.from(sandbox.racelineProbe(count)),
     selectTrack,
     loadTrackText,
   };

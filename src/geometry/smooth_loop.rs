@@ -146,7 +146,8 @@ impl SmoothLoop {
         let speed = libm::sqrt(speed2);
         let cross = d1.perp_dot(d2);
         let kappa = cross / (speed2 * speed);
-        let dkappa = (d1.perp_dot(d3) / (speed2 * speed) - 3.0 * cross * d1.dot(d2) / (speed2 * speed2 * speed))
+        let dkappa = (d1.perp_dot(d3) / (speed2 * speed)
+            - 3.0 * cross * d1.dot(d2) / (speed2 * speed2 * speed))
             / speed;
         let tangent = d1 / speed;
         LinePoint {

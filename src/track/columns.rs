@@ -49,7 +49,10 @@ pub fn check_value(column: &str, value: f64) -> Result<(), String> {
 pub fn check_list(names: &[String]) -> Result<(), (String, String)> {
     for required in REQUIRED {
         if !names.iter().any(|n| n == required) {
-            return Err((required.to_owned(), format!("the column {required} is missing (found: {})", names.join(","))));
+            return Err((
+                required.to_owned(),
+                format!("the column {required} is missing (found: {})", names.join(",")),
+            ));
         }
     }
     for (i, name) in names.iter().enumerate() {

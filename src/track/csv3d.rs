@@ -67,7 +67,12 @@ pub fn parse(file: &str, name: &str, text: &str) -> Result<Track, TrackError> {
                 TrackError::line(file, line_no, Some(COLUMNS[k]), format!("value `{cell}` is not a number"))
             })?;
             if !v.is_finite() {
-                return Err(TrackError::line(file, line_no, Some(COLUMNS[k]), format!("value {v} is not finite")));
+                return Err(TrackError::line(
+                    file,
+                    line_no,
+                    Some(COLUMNS[k]),
+                    format!("value {v} is not finite"),
+                ));
             }
             values[k] = v;
         }
@@ -93,7 +98,8 @@ pub fn parse(file: &str, name: &str, text: &str) -> Result<Track, TrackError> {
             (columns::PITCH, values[5]),
             (columns::BANK, values[6]),
         ] {
-            columns::check_value(column, v).map_err(|why| TrackError::line(file, line_no, Some(column), why))?;
+            columns::check_value(column, v)
+                .map_err(|why| TrackError::line(file, line_no, Some(column), why))?;
             row.set(column, v);
         }
         rows.push(row);

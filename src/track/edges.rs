@@ -1,10 +1,13 @@
 //! Track edges from the centreline and widths, and the check that they do not cross.
 //!
-//! Two kinds of crossing are told apart by how far apart along the lap the crossing pieces are:
-//! - near each other (a fold): the width is larger than the corner radius, or the edges cross
-//!   where the track narrows to nothing — always an error;
-//! - far apart: two parts of the track overlap. That is a real figure-eight (Suzuka's bridge)
-//!   only where the centreline itself crosses there too; otherwise an error.
+//! Checked in turn:
+//! - folds: an edge segment that runs against the centreline's direction (the width exceeds
+//!   the corner radius there);
+//! - crossings of the edges, told apart by how far apart along the lap the two pieces are:
+//!   near each other it is a fold (always an error); far apart it is a real figure-eight
+//!   (Suzuka's bridge) only where the centreline itself crosses there too;
+//! - overlaps: two parts of the track far apart along the lap whose road surfaces overlap
+//!   (centrelines closer than the sum of the facing widths), again except at a real crossing.
 
 use std::collections::HashMap;
 
@@ -18,6 +21,8 @@ const NEAR_S_M: f64 = 150.0;
 const CROSSING_MATCH_M: f64 = 60.0;
 /// Cell size of the spatial hash for segment pairs, m.
 const CELL_M: f64 = 25.0;
+/// Road surfaces may touch by this much before they count as overlapping (data noise), m.
+const OVERLAP_TOLERANCE_M: f64 = 0.5;
 
 /// A crossing found by [`check`]: the loaded point it is nearest to and what is wrong.
 #[derive(Debug)]
@@ -42,10 +47,48 @@ pub fn check(line: &ClosedPolyline, w_right: &[f64], w_left: &[f64]) -> Result<(
         let d = (s[a] - s[b]).abs();
         d.min(length - d)
     };
-    let center_crossings = crossings(&[line.points()]);
     let left = offset(line, w_left, 1.0);
     let right = offset(line, w_right, -1.0);
-    for ((ea, a), (eb, b)) in crossings(&[&left, &right]) {
+    let pts = line.points();
+    for i in 0..n {
+        // Three-point (Menger) curvature: an edge on the inside of a corner tighter than its
+        // width passes the centre of curvature.
+        let (a, b, c) = (pts[(i + n - 1) % n], pts[i], pts[(i + 1) % n]);
+        let kappa = 2.0 * (b - a).perp_dot(c - b) / (a.distance(b) * b.distance(c) * a.distance(c));
+        let (inside, name) = if kappa > 0.0 { (w_left[i], "left") } else { (w_right[i], "right") };
+        if inside * kappa.abs() >= 1.0 {
+            return Err(EdgeProblem {
+                index: i,
+                message: format!(
+                    "the {name} width {inside} m exceeds the corner radius {:.1} m near s = {:.0} m",
+                    1.0 / kappa.abs(),
+                    s[i]
+                ),
+            });
+        }
+    }
+    for (edge, name) in [(&left, "left"), (&right, "right")] {
+        for i in 0..n {
+            let j = (i + 1) % n;
+            if (edge[j] - edge[i]).dot(pts[j] - pts[i]) <= 0.0 {
+                return Err(EdgeProblem {
+                    index: i,
+                    message: format!(
+                        "the {name} edge folds back near s = {:.0} m (the width exceeds the corner radius)",
+                        s[i]
+                    ),
+                });
+            }
+        }
+    }
+    let center_crossings = crossings(&[line.points()], true);
+    let at_crossing = |a: usize, b: usize| {
+        center_crossings.iter().any(|&((_, ca), (_, cb))| {
+            let close = |x: usize, y: usize| gap(x, y) < CROSSING_MATCH_M;
+            (close(a, ca) && close(b, cb)) || (close(a, cb) && close(b, ca))
+        })
+    };
+    for ((ea, a), (eb, b)) in crossings(&[&left, &right], false) {
         let name = |e: usize| if e == 0 { "left edge" } else { "right edge" };
         let what = if ea == eb { format!("the {} crosses itself", name(ea)) } else { "the edges cross".to_owned() };
         if gap(a, b) < NEAR_S_M {
@@ -53,11 +96,7 @@ pub fn check(line: &ClosedPolyline, w_right: &[f64], w_left: &[f64]) -> Result<(
             let hint = if ea == eb { "the width exceeds the corner radius" } else { "the track has no width" };
             return Err(EdgeProblem { index: i, message: format!("{what} near s = {:.0} m ({hint})", s[i]) });
         }
-        let explained = center_crossings.iter().any(|&((_, ca), (_, cb))| {
-            let close = |x: usize, y: usize| gap(x, y) < CROSSING_MATCH_M;
-            (close(a, ca) && close(b, cb)) || (close(a, cb) && close(b, ca))
-        });
-        if !explained {
+        if !at_crossing(a, b) {
             return Err(EdgeProblem {
                 index: a,
                 message: format!(
@@ -67,12 +106,62 @@ pub fn check(line: &ClosedPolyline, w_right: &[f64], w_left: &[f64]) -> Result<(
             });
         }
     }
+    if let Some((a, b)) = overlapping_parts(line, w_right, w_left, &gap) {
+        if !at_crossing(a, b) {
+            return Err(EdgeProblem {
+                index: a,
+                message: format!(
+                    "the road at s = {:.0} m overlaps the road at s = {:.0} m: two parts of the track overlap",
+                    s[a], s[b]
+                ),
+            });
+        }
+    }
     Ok(())
 }
 
+/// The first pair of centreline points far apart along the lap whose road surfaces overlap:
+/// closer than the widths that face each other, less a tolerance.
+fn overlapping_parts(
+    line: &ClosedPolyline,
+    w_right: &[f64],
+    w_left: &[f64],
+    gap: &impl Fn(usize, usize) -> f64,
+) -> Option<(usize, usize)> {
+    let pts = line.points();
+    let widest = w_right.iter().chain(w_left).copied().fold(0.0, f64::max);
+    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    for (i, p) in pts.iter().enumerate() {
+        grid.entry((cell(p.x), cell(p.y))).or_default().push(i);
+    }
+    let reach = (2.0 * widest / CELL_M).ceil() as i64;
+    let facing = |i: usize, toward: DVec2| {
+        if (toward - pts[i]).dot(line.left_normal(i)) >= 0.0 { w_left[i] } else { w_right[i] }
+    };
+    for (a, &p) in pts.iter().enumerate() {
+        let (cx, cy) = (cell(p.x), cell(p.y));
+        for dx in -reach..=reach {
+            for dy in -reach..=reach {
+                let Some(members) = grid.get(&(cx + dx, cy + dy)) else { continue };
+                for &b in members {
+                    if b <= a || gap(a, b) < NEAR_S_M {
+                        continue;
+                    }
+                    let room = facing(a, pts[b]) + facing(b, p) - OVERLAP_TOLERANCE_M;
+                    if p.distance(pts[b]) < room {
+                        return Some((a, b));
+                    }
+                }
+            }
+        }
+    }
+    None
+}
+
 /// All pairs of non-adjacent crossing segments among the closed polylines `loops`, as
-/// ((loop, segment), (loop, segment)). Segment i runs from point i to point i + 1.
-fn crossings(loops: &[&[DVec2]]) -> Vec<((usize, usize), (usize, usize))> {
+/// ((loop, segment), (loop, segment)). Segment i runs from point i to point i + 1. With
+/// `touching`, segments meeting at a point (e.g. a figure-eight through a shared vertex) count.
+fn crossings(loops: &[&[DVec2]], touching: bool) -> Vec<((usize, usize), (usize, usize))> {
     let mut grid: HashMap<(i64, i64), Vec<(usize, usize)>> = HashMap::new();
     for (l, pts) in loops.iter().enumerate() {
         for i in 0..pts.len() {
@@ -97,7 +186,7 @@ fn crossings(loops: &[&[DVec2]]) -> Vec<((usize, usize), (usize, usize))> {
                     continue;
                 }
                 let seg = |p: &[DVec2], i: usize| (p[i], p[(i + 1) % p.len()]);
-                if segments_cross(seg(pa, ia), seg(pb, ib)) {
+                if segments_cross(seg(pa, ia), seg(pb, ib), touching) {
                     let pair = ((la, ia), (lb, ib));
                     if !found.contains(&pair) {
                         found.push(pair);
@@ -117,11 +206,11 @@ fn adjacent(a: usize, b: usize, n: usize) -> bool {
     a == b || (a + 1) % n == b || (b + 1) % n == a
 }
 
-/// Proper crossing of two segments (touching at an end point does not count).
-fn segments_cross((a, b): (DVec2, DVec2), (c, d): (DVec2, DVec2)) -> bool {
+/// Whether two segments cross; touching at a point counts only when `touching`.
+fn segments_cross((a, b): (DVec2, DVec2), (c, d): (DVec2, DVec2), touching: bool) -> bool {
     let d1 = (b - a).perp_dot(c - a);
     let d2 = (b - a).perp_dot(d - a);
     let d3 = (d - c).perp_dot(a - c);
     let d4 = (d - c).perp_dot(b - c);
-    d1 * d2 < 0.0 && d3 * d4 < 0.0
+    if touching { d1 * d2 <= 0.0 && d3 * d4 <= 0.0 } else { d1 * d2 < 0.0 && d3 * d4 < 0.0 }
 }

@@ -36,6 +36,21 @@ pub struct TrackFile {
     pub columns: Vec<String>,
     /// One row a centreline point, values in the order of `columns`.
     pub points: Vec<Vec<f64>>,
+    /// Optional cached raceline (lateral offsets from the centreline, one per point).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub raceline: Option<RacelineCache>,
+}
+
+/// A raceline stored with the track so it need not be recomputed on load.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RacelineCache {
+    /// Name of the vehicle it was optimised for.
+    pub vehicle: String,
+    /// Clearance from each edge it keeps (vehicle half-width + safety margin), m.
+    pub clearance_m: f64,
+    /// Lateral offset from the centreline (positive left) at each point of `points`, m.
+    pub offset_m: Vec<f64>,
 }
 
 /// Parses project JSON track text; `file` labels errors.
@@ -57,7 +72,8 @@ pub fn parse(file: &str, text: &str) -> Result<Track, TrackError> {
     if doc.name.trim().is_empty() {
         return Err(TrackError::file(file, "field name is empty"));
     }
-    columns::check_list(&doc.columns).map_err(|(_, why)| TrackError::file(file, format!("field columns: {why}")))?;
+    columns::check_list(&doc.columns)
+        .map_err(|(_, why)| TrackError::file(file, format!("field columns: {why}")))?;
     let mut rows = Vec::with_capacity(doc.points.len());
     for (index, point) in doc.points.iter().enumerate() {
         if point.len() != doc.columns.len() {
@@ -74,13 +90,44 @@ pub fn parse(file: &str, text: &str) -> Result<Track, TrackError> {
         }
         let mut row = TrackRow::new(RowPlace::Point(index));
         for (&value, column) in point.iter().zip(&doc.columns) {
-            columns::check_value(column, value).map_err(|why| TrackError::point(file, index, Some(column), why))?;
+            columns::check_value(column, value)
+                .map_err(|why| TrackError::point(file, index, Some(column), why))?;
             row.set(column, value);
         }
         rows.push(row);
     }
     let source = if doc.source.is_empty() { "overtake track file".to_owned() } else { doc.source };
-    Track::from_rows(file, &doc.name, &source, rows)
+    let mut track = Track::from_rows(file, &doc.name, &source, rows)?;
+    if let Some(cache) = doc.raceline {
+        check_raceline(file, &track, &cache)?;
+        track.set_raceline_cache(cache);
+    }
+    Ok(track)
+}
+
+/// A cached raceline must have one finite offset per point, inside the track by its clearance.
+fn check_raceline(file: &str, track: &Track, cache: &RacelineCache) -> Result<(), TrackError> {
+    if cache.offset_m.len() != track.len() {
+        return Err(TrackError::file(
+            file,
+            format!("field raceline.offset_m has {} values for {} points", cache.offset_m.len(), track.len()),
+        ));
+    }
+    if !(cache.clearance_m.is_finite() && cache.clearance_m >= 0.0) {
+        return Err(TrackError::file(file, format!("field raceline.clearance_m is {}", cache.clearance_m)));
+    }
+    for (i, &n) in cache.offset_m.iter().enumerate() {
+        let (lo, hi) = (-track.w_right()[i], track.w_left()[i]);
+        if !(n.is_finite() && n > lo && n < hi) {
+            return Err(TrackError::point(
+                file,
+                i,
+                Some("raceline.offset_m"),
+                format!("offset {n} m is outside the track ({lo} m to {hi} m)"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Serialises `track` in the current format version, one point a line (mm resolution, and
@@ -101,13 +148,29 @@ pub fn to_string(track: &Track) -> String {
     let n = track.len();
     for i in 0..n {
         let p = track.centerline().points()[i];
-        out.push_str(&format!("    [{:.3}, {:.3}, {:.3}, {:.3}", p.x, p.y, track.w_right()[i], track.w_left()[i]));
+        out.push_str(&format!(
+            "    [{:.3}, {:.3}, {:.3}, {:.3}",
+            p.x,
+            p.y,
+            track.w_right()[i],
+            track.w_left()[i]
+        ));
         if let Some(rows) = relief {
             let [z, pitch, bank] = rows[i];
             out.push_str(&format!(", {z:.3}, {pitch:.6}, {bank:.6}"));
         }
         out.push_str(if i + 1 < n { "],\n" } else { "]\n" });
     }
-    out.push_str("  ]\n}\n");
+    out.push_str("  ]");
+    if let Some(cache) = track.raceline_cache() {
+        let offsets: Vec<String> = cache.offset_m.iter().map(|n| format!("{n:.3}")).collect();
+        out.push_str(&format!(
+            ",\n  \"raceline\": {{\n    \"vehicle\": {},\n    \"clearance_m\": {},\n    \"offset_m\": [{}]\n  }}",
+            quoted(&cache.vehicle),
+            cache.clearance_m,
+            offsets.join(", ")
+        ));
+    }
+    out.push_str("\n}\n");
     out
 }

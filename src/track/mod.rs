@@ -14,6 +14,8 @@ mod edges;
 mod error;
 pub mod json;
 pub mod raceline;
+pub mod reference;
+pub mod speed_profile;
 
 use glam::DVec2;
 
@@ -36,6 +38,7 @@ pub struct Track {
     w_right_at: PeriodicLinear,
     w_left_at: PeriodicLinear,
     relief: Option<Relief>,
+    raceline_cache: Option<json::RacelineCache>,
 }
 
 /// Splines of elevation, pitch and banking over s.
@@ -46,7 +49,7 @@ struct Relief {
     bank: PeriodicSpline,
 }
 
-/// The road's 3D attitude at one arc length, and the angular rates of the road frame.
+/// The road's 3D attitude at one arc length.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Attitude {
     /// Elevation, m.
@@ -55,12 +58,36 @@ pub struct Attitude {
     pub pitch: f64,
     /// Banking φ, rad, positive when the left edge is higher.
     pub bank: f64,
-    /// Road-frame roll rate per metre, Ω_x = φ' − sin μ·θ', rad/m.
-    pub omega_x: f64,
-    /// Road-frame pitch rate per metre, Ω_y = cos φ·μ' + sin φ·cos μ·θ', rad/m.
-    pub omega_y: f64,
-    /// Road-frame yaw rate per metre (in-plane curvature), Ω_z = −sin φ·μ' + cos φ·cos μ·θ', rad/m.
-    pub omega_z: f64,
+    /// dμ/ds, rad/m.
+    pub dpitch: f64,
+    /// dφ/ds, rad/m.
+    pub dbank: f64,
+}
+
+/// Angular rates per metre of the road frame along a path of horizontal curvature θ' (rad/m).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RoadRates {
+    /// Roll rate Ω_x = φ' − sin μ·θ', rad/m.
+    pub x: f64,
+    /// Pitch rate Ω_y = cos φ·μ' + sin φ·cos μ·θ', rad/m (positive: the road curves away
+    /// from the car's underside, as over a crest or out of a banked turn's load).
+    pub y: f64,
+    /// Yaw rate in the road plane Ω_z = −sin φ·μ' + cos φ·cos μ·θ', rad/m.
+    pub z: f64,
+}
+
+impl Attitude {
+    /// Road-frame rates along a path with horizontal curvature `kappa` (1/m), after the
+    /// Perantoni–Limebeer road model with yaw θ, pitch μ and roll φ.
+    pub fn rates(&self, kappa: f64) -> RoadRates {
+        let (sm, cm) = (libm::sin(self.pitch), libm::cos(self.pitch));
+        let (sp, cp) = (libm::sin(self.bank), libm::cos(self.bank));
+        RoadRates {
+            x: self.dbank - sm * kappa,
+            y: cp * self.dpitch + sp * cm * kappa,
+            z: -sp * self.dpitch + cp * cm * kappa,
+        }
+    }
 }
 
 /// Where a parsed row came from, so validation errors can point at it.
@@ -143,7 +170,9 @@ impl Track {
         for pair in rows.windows(2) {
             if pair[0].pos().distance(pair[1].pos()) < SAME_POINT_M {
                 let [x, y, ..] = pair[1].values;
-                return Err(pair[1].place.error(file, format!("point ({x}, {y}) repeats the previous point")));
+                return Err(pair[1]
+                    .place
+                    .error(file, format!("point ({x}, {y}) repeats the previous point")));
             }
         }
         let points: Vec<DVec2> = rows.iter().map(TrackRow::pos).collect();
@@ -157,8 +186,10 @@ impl Track {
         let line = SmoothLoop::through(centerline.points());
         let length = line.length();
         let knots = line.input_s().to_vec();
-        let relief_rows: Option<Vec<[f64; 3]>> =
-            rows.iter().any(|r| r.has_relief).then(|| rows.iter().map(|r| [r.values[4], r.values[5], r.values[6]]).collect());
+        let relief_rows: Option<Vec<[f64; 3]>> = rows
+            .iter()
+            .any(|r| r.has_relief)
+            .then(|| rows.iter().map(|r| [r.values[4], r.values[5], r.values[6]]).collect());
         let relief = relief_rows.as_ref().map(|rr| {
             let column = |k: usize| rr.iter().map(|r| r[k]).collect::<Vec<f64>>();
             Relief {
@@ -178,6 +209,7 @@ impl Track {
             relief_rows,
             line,
             relief,
+            raceline_cache: None,
         })
     }
 
@@ -246,24 +278,27 @@ impl Track {
         self.relief_rows.as_deref()
     }
 
-    /// The road's attitude and angular rates at arc length `s`; flat tracks give zero angles
-    /// and Ω_z equal to the centreline curvature.
+    /// The road's attitude at arc length `s`; all zero on flat tracks.
     pub fn attitude(&self, s: f64) -> Attitude {
-        let kappa = self.line.at(s).kappa;
-        let Some(relief) = &self.relief else {
-            return Attitude { omega_z: kappa, ..Attitude::default() };
-        };
+        let Some(relief) = &self.relief else { return Attitude::default() };
         let (pitch, bank) = (relief.pitch.eval(s), relief.bank.eval(s));
-        let (mu, phi) = (pitch.value, bank.value);
-        let (dmu, dphi, dtheta) = (pitch.d1, bank.d1, kappa);
         Attitude {
             z: relief.z.value(s),
-            pitch: mu,
-            bank: phi,
-            omega_x: dphi - libm::sin(mu) * dtheta,
-            omega_y: libm::cos(phi) * dmu + libm::sin(phi) * libm::cos(mu) * dtheta,
-            omega_z: -libm::sin(phi) * dmu + libm::cos(phi) * libm::cos(mu) * dtheta,
+            pitch: pitch.value,
+            bank: bank.value,
+            dpitch: pitch.d1,
+            dbank: bank.d1,
         }
+    }
+
+    /// The raceline stored with the track, if any.
+    pub fn raceline_cache(&self) -> Option<&json::RacelineCache> {
+        self.raceline_cache.as_ref()
+    }
+
+    /// Stores `cache` as this track's raceline (offsets per loaded point; checked by the caller).
+    pub fn set_raceline_cache(&mut self, cache: json::RacelineCache) {
+        self.raceline_cache = Some(cache);
     }
 
     /// Left edge points (left of the driving direction), one per loaded point, m.

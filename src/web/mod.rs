@@ -10,19 +10,38 @@ use glam::DVec2;
 use wasm_bindgen::prelude::*;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
-use crate::track::Track;
+use crate::track::speed_profile::{self, SpeedProfile};
+use crate::track::{Track, reference};
+use crate::vehicle::Vehicle;
 use crate::view::ViewTransform;
 pub use render::Theme;
 
 /// Free canvas border around the drawn track, CSS pixels.
 const MARGIN_CSS_PX: f64 = 16.0;
+/// Spacing of the speed-profile samples drawn along the raceline, m.
+const PROFILE_STEP_M: f64 = 2.0;
+
+/// The raceline as drawn: points and the ego preset's speed at each.
+pub struct RacelineView {
+    /// Sample positions, m.
+    pub points: Vec<DVec2>,
+    /// Speed profile at those samples.
+    pub profile: SpeedProfile,
+}
+
+/// A loaded track with what the page derives from it.
+struct Loaded {
+    track: Track,
+    raceline: Result<RacelineView, String>,
+}
 
 /// The sandbox behind one canvas: the loaded track and how it is drawn.
 #[wasm_bindgen]
 pub struct Sandbox {
     canvas: HtmlCanvasElement,
     ctx: CanvasRenderingContext2d,
-    track: Option<Track>,
+    loaded: Option<Loaded>,
+    vehicle: Vehicle,
     device_pixel_ratio: f64,
     theme: Theme,
 }
@@ -38,7 +57,14 @@ impl Sandbox {
             .ok_or_else(|| JsError::new("canvas: no 2D context available"))?
             .dyn_into::<CanvasRenderingContext2d>()
             .map_err(|_| JsError::new("canvas: context is not a CanvasRenderingContext2d"))?;
-        Ok(Sandbox { canvas, ctx, track: None, device_pixel_ratio: 1.0, theme: Theme::Light })
+        Ok(Sandbox {
+            canvas,
+            ctx,
+            loaded: None,
+            vehicle: Vehicle::ego_preset(),
+            device_pixel_ratio: 1.0,
+            theme: Theme::Light,
+        })
     }
 
     /// Parses `text` (project JSON or racetrack-database CSV) labelled `file` and makes it the
@@ -46,20 +72,36 @@ impl Sandbox {
     #[wasm_bindgen(js_name = loadTrack)]
     pub fn load_track(&mut self, file: &str, text: &str) -> Result<(), JsError> {
         let track = Track::parse(file, text).map_err(|e| JsError::new(&e.to_string()))?;
-        self.track = Some(track);
+        let raceline = raceline_view(&track, &self.vehicle);
+        self.loaded = Some(Loaded { track, raceline });
         Ok(())
+    }
+
+    /// Why the current track has no raceline (e.g. too narrow for the car), or "" when it has one.
+    #[wasm_bindgen(js_name = racelineProblem)]
+    pub fn raceline_problem(&self) -> String {
+        match self.loaded.as_ref().map(|l| &l.raceline) {
+            Some(Err(why)) => why.clone(),
+            _ => String::new(),
+        }
+    }
+
+    /// Lap time of the ego preset on the raceline, s (NaN without a raceline).
+    #[wasm_bindgen(js_name = racelineLapTime)]
+    pub fn raceline_lap_time(&self) -> f64 {
+        self.raceline().map_or(f64::NAN, |r| r.profile.lap_time_s)
     }
 
     /// Name of the current track, or an empty string before the first load.
     #[wasm_bindgen(js_name = trackName)]
     pub fn track_name(&self) -> String {
-        self.track.as_ref().map(|t| t.name().to_owned()).unwrap_or_default()
+        self.track().map(|t| t.name().to_owned()).unwrap_or_default()
     }
 
     /// Centreline length of the current track, m (0 before the first load).
     #[wasm_bindgen(js_name = trackLength)]
     pub fn track_length(&self) -> f64 {
-        self.track.as_ref().map_or(0.0, Track::length)
+        self.track().map_or(0.0, Track::length)
     }
 
     /// Sets the canvas backing store to `css_width` × `css_height` CSS px at `device_pixel_ratio`
@@ -81,8 +123,18 @@ impl Sandbox {
     /// Draws the current track (or only the background before the first load).
     pub fn render(&self) {
         render::clear(&self.ctx, self.size_px(), self.theme);
-        if let (Some(track), Some(view)) = (&self.track, self.view()) {
+        if let (Some(track), Some(view)) = (self.track(), self.view()) {
             render::track(&self.ctx, track, &view, self.device_pixel_ratio, self.theme);
+            if let Some(raceline) = self.raceline() {
+                render::raceline(&self.ctx, raceline, &view, self.device_pixel_ratio);
+                render::speed_legend(
+                    &self.ctx,
+                    &raceline.profile,
+                    self.size_px(),
+                    self.device_pixel_ratio,
+                    self.theme,
+                );
+            }
         }
     }
 
@@ -90,7 +142,7 @@ impl Sandbox {
     /// left and then the right edge as drawn; the page tests read pixels there.
     #[wasm_bindgen(js_name = edgeProbePoints)]
     pub fn edge_probe_points(&self, count: usize) -> Vec<f64> {
-        let (Some(track), Some(view)) = (&self.track, self.view()) else { return Vec::new() };
+        let (Some(track), Some(view)) = (self.track(), self.view()) else { return Vec::new() };
         let mut out = Vec::with_capacity(4 * count);
         for edge in [track.left_edge(), track.right_edge()] {
             for k in 0..count {
@@ -100,15 +152,50 @@ impl Sandbox {
         }
         out
     }
+
+    /// `[x, y, r, g, b, ...]`: device-pixel positions of `count` raceline samples and the speed
+    /// colour each is drawn in; the page tests read pixels there.
+    #[wasm_bindgen(js_name = racelineProbe)]
+    pub fn raceline_probe(&self, count: usize) -> Vec<f64> {
+        let (Some(raceline), Some(view)) = (self.raceline(), self.view()) else { return Vec::new() };
+        let (lo, hi) = (raceline.profile.v_min(), raceline.profile.v_max());
+        let n = raceline.points.len();
+        let mut out = Vec::with_capacity(5 * count);
+        for k in 0..count {
+            let i = k * n / count.max(1);
+            let p = view.to_px(raceline.points[i]);
+            let [r, g, b] = render::speed_rgb(render::speed_bucket(raceline.profile.v[i], lo, hi));
+            out.extend([p.x, p.y, f64::from(r), f64::from(g), f64::from(b)]);
+        }
+        out
+    }
 }
 
 impl Sandbox {
+    fn track(&self) -> Option<&Track> {
+        self.loaded.as_ref().map(|l| &l.track)
+    }
+
+    fn raceline(&self) -> Option<&RacelineView> {
+        self.loaded.as_ref().and_then(|l| l.raceline.as_ref().ok())
+    }
+
     fn size_px(&self) -> DVec2 {
         DVec2::new(f64::from(self.canvas.width()), f64::from(self.canvas.height()))
     }
 
     fn view(&self) -> Option<ViewTransform> {
-        let track = self.track.as_ref()?;
+        let track = self.track()?;
         Some(ViewTransform::fit(track.bounds(), self.size_px(), MARGIN_CSS_PX * self.device_pixel_ratio))
     }
+}
+
+/// The raceline (cached in the file or optimised now) with the vehicle's speed profile on it.
+fn raceline_view(track: &Track, vehicle: &Vehicle) -> Result<RacelineView, String> {
+    let (offsets, _) = reference::raceline_offsets(track, vehicle).map_err(|e| e.to_string())?;
+    let path = reference::raceline_loop(track, &offsets);
+    let samples = speed_profile::samples_along(&path, track, PROFILE_STEP_M);
+    let profile = speed_profile::compute(&samples, vehicle);
+    let points = samples.iter().map(|p| path.position(p.s)).collect();
+    Ok(RacelineView { points, profile })
 }

@@ -32,14 +32,15 @@ async function edgeHits(page) {
 test('loads without console errors and draws the track edges', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   const track = await page.evaluate(() => window.overtake.track());
-  assert.equal(track.name, 'Oval');
+  assert.equal(track.name, 'Yas Marina');
+  assert.ok(Math.abs(track.length_m - 5554) < 0.02 * 5554, `length ${track.length_m}`);
   const { fraction, probe } = await edgeHits(page);
   assert.ok(fraction >= 0.9, `only ${(fraction * 100).toFixed(0)} % of edge probes are edge-coloured`);
   // HiDPI: the backing store is at device pixels (deviceScaleFactor 2).
   const css = await page.evaluate(() => document.getElementById('view').clientWidth);
   assert.equal(probe.width, 2 * css);
   assert.ok(colourDistance(probe.corner, BACKGROUND) < 4, `corner pixel ${probe.corner}`);
-  await page.screenshot({ path: join(SCREENSHOTS, 'track-oval.png') });
+  await page.screenshot({ path: join(SCREENSHOTS, 'track-default.png') });
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -56,7 +57,7 @@ test('switching the track redraws a different circuit', async () => {
   assert.notDeepEqual(after.points, before.points);
   assert.ok(after.fraction >= 0.9, `new track: ${(after.fraction * 100).toFixed(0)} % edge hits`);
   const info = await page.textContent('#track-info');
-  assert.match(info, /km$/);
+  assert.match(info, / km · raceline lap \d+\.\d\d s$/);
   await page.screenshot({ path: join(SCREENSHOTS, `track-${options[1].replace('.json', '')}.png`) });
   assert.deepEqual(errors, []);
   await page.close();
@@ -82,7 +83,7 @@ test('a malformed CSV shows an error naming line and column and keeps the track'
   await page.waitForSelector('#error:not([hidden])');
   const message = await page.textContent('#error');
   assert.match(message, /broken\.csv, line 3, column w_tr_left_m: width -2 must be greater than zero/);
-  assert.equal((await page.evaluate(() => window.overtake.track())).name, 'Oval');
+  assert.equal((await page.evaluate(() => window.overtake.track())).name, 'Yas Marina');
   const after = await canvasProbe(page, []);
   assert.equal(after.hash, before.probe.hash, 'the old drawing stays');
   await page.screenshot({ path: join(SCREENSHOTS, 'track-error.png') });
@@ -95,8 +96,8 @@ test('a missing track file shows an error and keeps the track', async () => {
   const ok = await page.evaluate(() => window.overtake.selectTrack('missing.json'));
   assert.equal(ok, false);
   assert.match(await page.textContent('#error'), /tracks\/missing\.json: could not be loaded \(HTTP 404\)/);
-  assert.equal(await page.inputValue('#track-select'), 'oval.json');
-  assert.equal((await page.evaluate(() => window.overtake.track())).name, 'Oval');
+  assert.equal(await page.inputValue('#track-select'), 'yas_marina.json');
+  assert.equal((await page.evaluate(() => window.overtake.track())).name, 'Yas Marina');
   // The browser itself logs the failed request; nothing else may appear.
   assert.deepEqual(errors.filter((e) => !/404 \(Not Found\)/.test(e)), []);
   await page.close();
@@ -117,6 +118,28 @@ test('a dropped CSV becomes the track, named after its file', async () => {
   await page.waitForFunction(() => window.overtake.track().name === 'Ellipse');
   const { fraction } = await edgeHits(page);
   assert.ok(fraction >= 0.9, `${(fraction * 100).toFixed(0)} % edge hits`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the raceline is drawn coloured by its speed, with a legend', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const probe = await page.evaluate(() => window.overtake.racelineProbe(80));
+  assert.equal(probe.length, 5 * 80);
+  const points = [];
+  const expected = [];
+  for (let k = 0; k < probe.length; k += 5) {
+    points.push(probe[k], probe[k + 1]);
+    expected.push([probe[k + 2], probe[k + 3], probe[k + 4]]);
+  }
+  const { samples } = await canvasProbe(page, points);
+  const hits = samples.filter((rgb, i) => colourDistance(rgb, expected[i]) < 40).length;
+  assert.ok(hits >= 0.8 * samples.length, `${hits}/${samples.length} raceline samples in their speed colour`);
+  const distinct = new Set(expected.map((c) => c.join(','))).size;
+  assert.ok(distinct >= 8, `only ${distinct} speed colours along the lap`);
+  const track = await page.evaluate(() => window.overtake.track());
+  assert.equal(track.raceline_problem, '');
+  assert.ok(track.raceline_lap_time_s > 80 && track.raceline_lap_time_s < 200, `lap ${track.raceline_lap_time_s}`);
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -27,6 +27,11 @@ impl Parsed {
         self.options.get(name).map(String::as_str)
     }
 
+    /// Whether `--name` was given.
+    pub fn flag(&self, name: &str) -> bool {
+        self.flags.iter().any(|f| f == name)
+    }
+
     /// `--name` parsed as `T`, or `default` when absent; the error names flag and value.
     pub fn parse_or<T: std::str::FromStr>(&self, name: &str, default: T, what: &str) -> Result<T, String> {
         match self.value(name) {

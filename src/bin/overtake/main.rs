@@ -7,6 +7,12 @@ mod author;
 #[cfg(not(target_arch = "wasm32"))]
 mod failure;
 #[cfg(not(target_arch = "wasm32"))]
+mod inputs;
+#[cfg(not(target_arch = "wasm32"))]
+mod lap_time;
+#[cfg(not(target_arch = "wasm32"))]
+mod raceline_cmd;
+#[cfg(not(target_arch = "wasm32"))]
 mod serve;
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -16,6 +22,10 @@ usage: overtake <command> [options]
 commands:
   serve [--port N] [--bind ADDR] [--root DIR]   serve the page (default 127.0.0.1:8000, root .)
   author --layout FILE --out FILE.json          build a track file from a layout of straights and arcs
+  lap-time --track FILE [--line raceline|centerline] [--vehicle FILE] [--json]
+                                                lap time of the speed profile
+  raceline --track FILE [--vehicle FILE] --out FILE.json
+                                                optimise the raceline, write a track file caching it
   help                                          this text";
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -28,6 +38,8 @@ fn main() {
     let outcome = match command.as_str() {
         "serve" => serve::main(rest),
         "author" => author::main(rest),
+        "lap-time" => lap_time::main(rest),
+        "raceline" => raceline_cmd::main(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())

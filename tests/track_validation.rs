@@ -1,0 +1,90 @@
+//! Track files whose edges fold or whose parts overlap are rejected, with the place named.
+#![cfg(not(target_arch = "wasm32"))]
+
+use overtake::track::{Location, Track};
+
+/// CSV of a circle of `radius` m with constant half-width `half` m, optionally stretched.
+fn ring(radius: f64, half: f64, count: usize, cx: f64) -> Vec<String> {
+    (0..count)
+        .map(|k| {
+            let a = core::f64::consts::TAU * k as f64 / count as f64;
+            format!("{:.4},{:.4},{half},{half}", cx + radius * a.cos(), radius * a.sin())
+        })
+        .collect()
+}
+
+/// The error for a track that must be rejected (a Track's Debug output is far too long to print).
+fn reject(file: &str, text: &str) -> overtake::track::TrackError {
+    match Track::parse(file, text) {
+        Ok(track) => panic!("{file} was accepted: {} points, {:.1} m", track.len(), track.length()),
+        Err(e) => e,
+    }
+}
+
+fn csv(rows: &[String]) -> String {
+    format!("# x_m,y_m,w_tr_right_m,w_tr_left_m\n{}\n", rows.join("\n"))
+}
+
+#[test]
+fn width_larger_than_the_corner_radius_is_a_fold() {
+    // Anticlockwise circle of 20 m: a 25 m left width folds the inner edge.
+    let mut rows = ring(20.0, 5.0, 40, 0.0);
+    rows[10] = {
+        let a = core::f64::consts::TAU * 10.0 / 40.0;
+        format!("{:.4},{:.4},5,25", 20.0 * a.cos(), 20.0 * a.sin())
+    };
+    let err = reject("fold.csv", &csv(&rows));
+    assert!(err.to_string().contains("the left width 25 m exceeds the corner radius 20.0 m"), "{err}");
+    assert!(matches!(err.location, Location::Line { line: 2..=14, .. }), "{err}");
+}
+
+#[test]
+fn two_parts_of_the_track_side_by_side_overlap() {
+    // A hairpin-ended loop whose straights run 12 m apart: 5 m half-widths fit, but in the
+    // middle 200 m both widen to 6.5 m towards each other, so the road surfaces overlap there.
+    let wide = |x: f64| if (150.0..=350.0).contains(&x) { 6.5 } else { 5.0 };
+    let mut rows = Vec::new();
+    for k in 0..100 {
+        let x = k as f64 * 5.0;
+        rows.push(format!("{x},0,5,{}", wide(x)));
+    }
+    for k in 0..12 {
+        let a = -core::f64::consts::FRAC_PI_2 + core::f64::consts::PI * k as f64 / 12.0;
+        rows.push(format!("{:.4},{:.4},5,5", 500.0 + 6.0 * a.cos(), 6.0 + 6.0 * a.sin()));
+    }
+    for k in 0..100 {
+        let x = 500.0 - k as f64 * 5.0;
+        rows.push(format!("{x},12,5,{}", wide(x)));
+    }
+    for k in 0..12 {
+        let a = core::f64::consts::FRAC_PI_2 + core::f64::consts::PI * k as f64 / 12.0;
+        rows.push(format!("{:.4},{:.4},5,5", 6.0 * a.cos(), 6.0 + 6.0 * a.sin()));
+    }
+    let err = reject("overlap.csv", &csv(&rows));
+    assert!(err.to_string().contains("two parts of the track overlap"), "{err}");
+    // The same loop with 5 m everywhere is a valid (if tight) track.
+    let narrow: Vec<String> = rows.iter().map(|r| r.replace(",6.5", ",5")).collect();
+    Track::parse("narrow.csv", &csv(&narrow)).unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn a_real_figure_eight_is_accepted_and_a_plain_ring_too() {
+    // Lemniscate of Gerono scaled: crosses itself once at the origin, at right angles.
+    let rows: Vec<String> = (0..400)
+        .map(|k| {
+            let t = core::f64::consts::TAU * k as f64 / 400.0;
+            format!("{:.4},{:.4},5,5", 300.0 * t.sin(), 300.0 * t.sin() * t.cos())
+        })
+        .collect();
+    let track = Track::parse("eight.csv", &csv(&rows)).unwrap_or_else(|e| panic!("{e}"));
+    assert!(track.length() > 1500.0);
+    Track::parse("ring.csv", &csv(&ring(100.0, 6.0, 120, 0.0))).unwrap();
+}
+
+#[test]
+fn extra_csv_column_values_are_named() {
+    let mut rows = ring(100.0, 6.0, 60, 0.0);
+    rows[4].push_str(",9");
+    let err = reject("extra.csv", &csv(&rows));
+    assert!(err.to_string().contains("line 6: expected 4 columns, found 5 (extra value `9`)"), "{err}");
+}
