@@ -79,6 +79,14 @@ async function start() {
   new ResizeObserver(resize).observe(stage);
   resize();
 
+  const showRaceline = $('show-raceline');
+  const setShowRaceline = (show) => {
+    showRaceline.checked = show;
+    sandbox.setShowRaceline(show);
+    render();
+  };
+  showRaceline.addEventListener('change', () => setShowRaceline(showRaceline.checked));
+
   trackSelect.addEventListener('change', () => selectTrack(trackSelect.value));
   $('track-file').addEventListener('change', async (event) => {
     const [file] = event.target.files;
@@ -120,6 +128,7 @@ async function start() {
     racelineProbe: (count) => Array.from(sandbox.racelineProbe(count)),
     selectTrack,
     loadTrackText,
+    setShowRaceline,
   };
   $('loading').hidden = true;
   window.__ready = true;

@@ -44,6 +44,7 @@ pub struct Sandbox {
     vehicle: Vehicle,
     device_pixel_ratio: f64,
     theme: Theme,
+    show_raceline: bool,
 }
 
 #[wasm_bindgen]
@@ -64,6 +65,7 @@ impl Sandbox {
             vehicle: Vehicle::ego_preset(),
             device_pixel_ratio: 1.0,
             theme: Theme::Light,
+            show_raceline: true,
         })
     }
 
@@ -120,12 +122,18 @@ impl Sandbox {
         self.theme = if dark { Theme::Dark } else { Theme::Light };
     }
 
+    /// Shows or hides the speed-coloured raceline and its legend.
+    #[wasm_bindgen(js_name = setShowRaceline)]
+    pub fn set_show_raceline(&mut self, show: bool) {
+        self.show_raceline = show;
+    }
+
     /// Draws the current track (or only the background before the first load).
     pub fn render(&self) {
         render::clear(&self.ctx, self.size_px(), self.theme);
         if let (Some(track), Some(view)) = (self.track(), self.view()) {
             render::track(&self.ctx, track, &view, self.device_pixel_ratio, self.theme);
-            if let Some(raceline) = self.raceline() {
+            if let Some(raceline) = self.raceline().filter(|_| self.show_raceline) {
                 render::raceline(&self.ctx, raceline, &view, self.device_pixel_ratio);
                 render::speed_legend(
                     &self.ctx,

@@ -20,8 +20,10 @@ after(async () => {
   server?.stop();
 });
 
-/** Fraction of edge probe points whose pixel has the edge colour. */
+/** Fraction of edge probe points whose pixel has the edge colour (raceline hidden, as it
+ * runs within a pixel of the edges at the apexes). */
 async function edgeHits(page) {
+  await page.evaluate(() => window.overtake.setShowRaceline(false));
   const points = await page.evaluate((n) => window.overtake.edgeProbePoints(n), PROBES);
   assert.equal(points.length, 4 * PROBES);
   const probe = await canvasProbe(page, points);
@@ -124,6 +126,9 @@ test('a dropped CSV becomes the track, named after its file', async () => {
 
 test('the raceline is drawn coloured by its speed, with a legend', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
+  const withoutRaceline = await edgeHits(page);
+  await page.click('#show-raceline');
+  assert.equal(await page.isChecked('#show-raceline'), true);
   const probe = await page.evaluate(() => window.overtake.racelineProbe(80));
   assert.equal(probe.length, 5 * 80);
   const points = [];
@@ -132,7 +137,9 @@ test('the raceline is drawn coloured by its speed, with a legend', async () => {
     points.push(probe[k], probe[k + 1]);
     expected.push([probe[k + 2], probe[k + 3], probe[k + 4]]);
   }
-  const { samples } = await canvasProbe(page, points);
+  const { samples, hash } = await canvasProbe(page, points);
+  assert.notEqual(hash, withoutRaceline.probe.hash, 'the raceline checkbox changes the drawing');
+  await page.screenshot({ path: join(SCREENSHOTS, 'raceline.png') });
   const hits = samples.filter((rgb, i) => colourDistance(rgb, expected[i]) < 40).length;
   assert.ok(hits >= 0.8 * samples.length, `${hits}/${samples.length} raceline samples in their speed colour`);
   const distinct = new Set(expected.map((c) => c.join(','))).size;
