@@ -17,7 +17,8 @@ mod bench {
         let n = 1000;
         for k in 0..n {
             let t = core::f64::consts::TAU * k as f64 / n as f64;
-            let r = 795.0 * (1.0 + 0.18 * (3.0 * t).sin() + 0.08 * (5.0 * t + 1.0).cos() + 0.04 * (9.0 * t).sin());
+            let r = 795.0
+                * (1.0 + 0.18 * (3.0 * t).sin() + 0.08 * (5.0 * t + 1.0).cos() + 0.04 * (9.0 * t).sin());
             csv.push_str(&format!("{:.4},{:.4},6,6\n", r * t.cos(), r * t.sin()));
         }
         Track::parse("bench.csv", &csv).unwrap()

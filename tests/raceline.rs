@@ -6,8 +6,10 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use glam::DVec2;
-use overtake::track::Track;
+use overtake::geometry::SmoothLoop;
 use overtake::track::raceline::{RacelineError, RacelineOptions, min_curvature};
+use overtake::track::{Track, speed_profile};
+use overtake::vehicle::Vehicle;
 
 /// Distance the car centre keeps from each edge in these tests, m.
 const CLEARANCE_M: f64 = 1.2;
@@ -81,6 +83,7 @@ fn every_reference_circuit_gets_a_feasible_raceline_with_less_curvature() {
     assert_eq!(files.len(), 25, "the reference folder holds 25 circuits");
     let options = RacelineOptions::default();
     let mut shorter = 0;
+    let ego = Vehicle::ego_preset();
     for path in &files {
         let track = Track::load(path).unwrap_or_else(|e| panic!("{e}"));
         let name = track.name().to_owned();
@@ -114,6 +117,16 @@ fn every_reference_circuit_gets_a_feasible_raceline_with_less_curvature() {
         );
         assert!(e_race < e_centre, "{name}: ∫κ² {e_race} not below the centreline's {e_centre}");
         shorter += usize::from(l_race < l_centre);
+        // And it is faster for the ego car than its centreline.
+        let lap = |path: &SmoothLoop| {
+            speed_profile::compute(&speed_profile::samples_along(path, &track, 2.0), &ego).lap_time_s
+        };
+        let (t_centre, t_race) = (lap(line), lap(&SmoothLoop::through(&points)));
+        println!("{name:>14}: lap {t_centre:.2} s on the centreline, {t_race:.2} s on the raceline");
+        assert!(
+            t_race < t_centre,
+            "{name}: raceline lap {t_race} s not faster than the centreline's {t_centre} s"
+        );
     }
     println!("raceline shorter than the centreline on {shorter} of {} circuits", files.len());
     assert!(2 * shorter > files.len(), "shorter on only {shorter} circuits");
@@ -143,44 +156,6 @@ fn a_track_narrower_than_twice_the_clearance_is_rejected() {
     let track = Track::parse("narrow.csv", &csv(&ring(100.0, 126), 1.1, 1.1)).unwrap();
     let err = min_curvature(&track, CLEARANCE_M, &RacelineOptions::default()).unwrap_err();
     assert!(matches!(err, RacelineError::TooNarrow { .. }), "{err}");
-    assert!(err.to_string().contains("1.1"), "{err}");
-}
-
-#[test]
-#[ignore]
-fn explore_one() {
-    let name = std::env::var("TRACK").unwrap_or("YasMarina".into());
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../shared/tracks-reference/tracks/{name}.csv"));
-    let track = Track::load(&path).unwrap();
-    let t = Instant::now();
-    let it = std::env::var("ITER").ok().and_then(|v| v.parse().ok()).unwrap_or(6);
-    let r = min_curvature(&track, CLEARANCE_M, &RacelineOptions { max_iterations: it, ..RacelineOptions::default() }).unwrap();
-    let pts = r.points(&track);
-    let centre: Vec<DVec2> = r.s_m.iter().map(|&s| track.line().position(s)).collect();
-    println!(
-        "{name}: it {} err {:e} E {} -> {} L {} -> {} {:?}",
-        r.iterations,
-        r.curvature_error_per_m,
-        curvature_energy(&centre),
-        curvature_energy(&pts),
-        closed_length(&centre),
-        closed_length(&pts),
-        t.elapsed()
-    );
-}
-
-#[test]
-#[ignore]
-fn explore_kappa() {
-    let name = std::env::var("TRACK").unwrap_or("YasMarina".into());
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../shared/tracks-reference/tracks/{name}.csv"));
-    let track = Track::load(&path).unwrap();
-    let s0: f64 = std::env::var("S0").ok().and_then(|v| v.parse().ok()).unwrap_or(1300.0);
-    let r = min_curvature(&track, CLEARANCE_M, &RacelineOptions::default()).unwrap();
-    for k in 0..40 {
-        let s = s0 + k as f64 * 2.0;
-        let p = track.line().at(s);
-        println!("s {s:.0} kappa {:.4} R {:.1} wl {:.2} wr {:.2} off {:.2}", p.kappa, 1.0 / p.kappa, track.w_left_at(s), track.w_right_at(s), r.offset_at(s));
-    }
+    let message = err.to_string();
+    assert!(message.contains("s = 0.0 m") && message.contains("1.1 m left + 1.1 m right"), "{message}");
 }

@@ -70,7 +70,11 @@ fn frenet_round_trip_is_below_a_millimetre_on_every_circuit() {
             }
         }
         assert!(worst < 1e-3, "{}: worst round-trip error {worst} m", track.name());
-        assert!(singular * 200 <= steps * 3, "{}: {singular} points inside the centre of curvature", track.name());
+        assert!(
+            singular * 200 <= steps * 3,
+            "{}: {singular} points inside the centre of curvature",
+            track.name()
+        );
     }
 }
 

@@ -4,7 +4,9 @@
 
 use std::path::Path;
 
+use overtake::track::raceline::{self, RacelineOptions};
 use overtake::track::{Track, builder, json};
+use overtake::vehicle::Vehicle;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -26,7 +28,17 @@ fn every_layout_rebuilds_its_committed_track_byte_for_byte() {
         );
         let committed = root().join("tracks").join(path.file_name().unwrap());
         let text = std::fs::read_to_string(&committed).unwrap();
-        assert_eq!(text, json::to_string(&track), "{} is stale: re-run overtake author", committed.display());
+        // The committed file may carry a cached raceline after the geometry (`overtake raceline`).
+        let geometry = match text.split_once(",\n  \"raceline\": ") {
+            Some((head, _)) => format!("{head}\n}}\n"),
+            None => text.clone(),
+        };
+        assert_eq!(
+            geometry,
+            json::to_string(&track),
+            "{} is stale: re-run overtake author",
+            committed.display()
+        );
         count += 1;
     }
     assert!(count >= 2, "at least the oval and one circuit ship");
@@ -74,5 +86,29 @@ fn approximate_circuits_are_within_two_percent_of_the_real_lengths() {
         let rel = track.length() / official_m - 1.0;
         assert!(rel.abs() < 0.02, "{file}: {:.1} m is {:+.2} % off", track.length(), rel * 100.0);
         assert!(track.source().starts_with("APPROXIMATE"), "{file} must say it is approximate");
+    }
+}
+
+#[test]
+fn every_shipped_track_caches_the_raceline_the_optimiser_gives_for_the_ego() {
+    let ego = Vehicle::ego_preset();
+    let index: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(root().join("tracks/index.json")).unwrap()).unwrap();
+    for entry in index["tracks"].as_array().unwrap() {
+        let file = entry["file"].as_str().unwrap();
+        let track = Track::load(&root().join("tracks").join(file)).unwrap();
+        let cache = track.raceline_cache().unwrap_or_else(|| panic!("{file} has no cached raceline"));
+        assert_eq!(cache.clearance_m, ego.clearance_m(), "{file}: cached for another car");
+        let fresh = raceline::min_curvature(&track, ego.clearance_m(), &RacelineOptions::default()).unwrap();
+        for (i, &s) in track.line().input_s().iter().enumerate() {
+            let drift = (fresh.offset_at(s) - cache.offset_m[i]).abs();
+            // Offsets are stored to the millimetre.
+            assert!(
+                drift < 2e-3,
+                "{file}: point {i} cached {} vs fresh {}",
+                cache.offset_m[i],
+                fresh.offset_at(s)
+            );
+        }
     }
 }

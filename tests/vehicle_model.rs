@@ -17,7 +17,7 @@ fn the_contract_example_is_accepted_and_means_what_it_says() {
     assert_eq!(v.engine_ax(18.0), 5.3);
     assert!((v.engine_ax(54.0) - 3.4).abs() < 1e-12, "linear between rows");
     assert_eq!(v.engine_ax(100.0), 1.5, "clamped above the table");
-    assert!((v.drag_decel(40.0) - 0.75 * 1600.0 / 1200.0).abs() < 1e-12);
+    assert!((v.drag_decel(40.0) - 1.0).abs() < 1e-12, "c·v²/m = 0.75 · 40² / 1200");
     let limits = v.tyre_limits(30.0, 1.0);
     // p = 1: a diamond. Half the lateral limit leaves half the longitudinal one.
     assert!((limits.ax_available(6.0, true) - 6.0).abs() < 1e-12);

@@ -90,10 +90,12 @@ pub fn check(line: &ClosedPolyline, w_right: &[f64], w_left: &[f64]) -> Result<(
     };
     for ((ea, a), (eb, b)) in crossings(&[&left, &right], false) {
         let name = |e: usize| if e == 0 { "left edge" } else { "right edge" };
-        let what = if ea == eb { format!("the {} crosses itself", name(ea)) } else { "the edges cross".to_owned() };
+        let what =
+            if ea == eb { format!("the {} crosses itself", name(ea)) } else { "the edges cross".to_owned() };
         if gap(a, b) < NEAR_S_M {
             let i = a.min(b);
-            let hint = if ea == eb { "the width exceeds the corner radius" } else { "the track has no width" };
+            let hint =
+                if ea == eb { "the width exceeds the corner radius" } else { "the track has no width" };
             return Err(EdgeProblem { index: i, message: format!("{what} near s = {:.0} m ({hint})", s[i]) });
         }
         if !at_crossing(a, b) {
@@ -106,16 +108,16 @@ pub fn check(line: &ClosedPolyline, w_right: &[f64], w_left: &[f64]) -> Result<(
             });
         }
     }
-    if let Some((a, b)) = overlapping_parts(line, w_right, w_left, &gap) {
-        if !at_crossing(a, b) {
-            return Err(EdgeProblem {
-                index: a,
-                message: format!(
-                    "the road at s = {:.0} m overlaps the road at s = {:.0} m: two parts of the track overlap",
-                    s[a], s[b]
-                ),
-            });
-        }
+    if let Some((a, b)) = overlapping_parts(line, w_right, w_left, &gap)
+        && !at_crossing(a, b)
+    {
+        return Err(EdgeProblem {
+            index: a,
+            message: format!(
+                "the road at s = {:.0} m overlaps the road at s = {:.0} m: two parts of the track overlap",
+                s[a], s[b]
+            ),
+        });
     }
     Ok(())
 }

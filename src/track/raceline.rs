@@ -1,18 +1,19 @@
-//! Minimum-curvature raceline: the closed path inside the track (less a clearance from each
-//! edge) with the least total squared curvature, as lateral offsets from the centreline.
+//! Minimum-curvature raceline: the closed path inside the track, less a clearance from each
+//! edge, with the least bending energy ∫κ² ds, as lateral offsets from the centreline.
 //!
-//! The centreline is sampled every `step_m`; each sample may move along its centreline normal
-//! within its bounds. The discrete (Menger, three-point circle) curvature κ_i of the moved
-//! polyline is linearised around the current path, κ ≈ A δ + b with A cyclic tridiagonal, and
-//! Σ κ_i² is minimised over the box by ADMM ([`admm`]), whose linear systems are cyclic
-//! pentadiagonal and solved by a cyclic banded Cholesky factor ([`banded_cholesky`]). The path
-//! is then re-linearised around the result until the predicted and the actual curvature agree.
-//! Every step is O(N) in time and memory.
+//! The centreline is sampled every `step_m`; each sample may move along its own centreline
+//! normal within its bounds. The bending energy of the moved polyline is Σ r_i² with
+//! r_i = √h_i·κ_i (κ_i the three-point circle curvature, h_i the local spacing); the residuals
+//! are linearised in the offset changes δ, r ≈ r₀ + B δ with B cyclic tridiagonal
+//! ([`curvature`]), and ‖r₀ + B δ‖² is minimised over the box of bounds ([`qp`]): ADMM whose
+//! x-update is a cyclic banded Cholesky solve with H + ρI ([`banded_cholesky`]), finished by
+//! projected Newton steps ([`polish`]). The path is re-linearised around the result
+//! (Gauss–Newton, halving a step that does not lower the true energy) until the predicted and
+//! the actual curvature agree. Every step is O(N) in time and memory.
 
 mod admm;
 mod banded_cholesky;
 mod curvature;
-mod interior;
 mod polish;
 mod qp;
 
@@ -22,20 +23,20 @@ use glam::DVec2;
 
 use super::Track;
 use crate::geometry::Frenet;
-use qp::BoxQp;
 use curvature::{Linearisation, Rows};
+use qp::BoxQp;
 
 /// Fewest samples a lap may have (the cyclic band of the QP must not wrap onto itself).
 const MIN_SAMPLES: usize = 8;
 /// Most samples a lap may have, so a tiny step cannot exhaust memory (10 000 km at 1 cm).
 const MAX_SAMPLES: usize = 1_000_000;
 /// ADMM penalty ρ as a fraction of the mean diagonal of H. The diagonal is set by
-/// sample-to-sample zig-zags; the corner-scale offset modes that decide the raceline are far
-/// stiffer against ρ than against that diagonal, so ρ must be small against it for ADMM to
-/// move them quickly.
-fn rho_per_diagonal() -> f64 { std::env::var("RHO").ok().and_then(|v| v.parse().ok()).unwrap_or(1e-3) }
-/// ADMM iterations per QP before the projected Newton finish (see [`qp`]).
-fn admm_iterations() -> usize { std::env::var("ADMM").ok().and_then(|v| v.parse().ok()).unwrap_or(300) }
+/// sample-to-sample zig-zags, ~10⁹ times stiffer than the slow offset modes; a ρ well below
+/// it lets ADMM settle the corner-scale modes (and so the active bounds) in a few hundred
+/// iterations.
+const RHO_PER_DIAGONAL: f64 = 1e-3;
+/// ADMM iterations per QP before the Newton finish (see [`qp`] for why not thousands).
+const ADMM_ITERATIONS: usize = 300;
 /// A step must achieve this fraction of the energy decrease its model predicts.
 const ARMIJO: f64 = 1e-4;
 /// Step halvings at most when a full step does not lower the energy.
@@ -46,7 +47,7 @@ const MAX_HALVINGS: usize = 10;
 pub struct RacelineOptions {
     /// Sample spacing along the centreline, m (default 3).
     pub step_m: f64,
-    /// Most re-linearisations (QP solves), at least 1 (default 6).
+    /// Most re-linearisations (QP solves), at least 1 (default 12).
     pub max_iterations: usize,
     /// Stop when the largest |predicted − actual| curvature of the new path is below this,
     /// 1/m (default 1e-4).
@@ -55,7 +56,7 @@ pub struct RacelineOptions {
 
 impl Default for RacelineOptions {
     fn default() -> RacelineOptions {
-        RacelineOptions { step_m: 3.0, max_iterations: 6, tolerance_per_m: 1e-4 }
+        RacelineOptions { step_m: 3.0, max_iterations: 12, tolerance_per_m: 1e-4 }
     }
 }
 
@@ -71,7 +72,8 @@ pub struct Raceline {
     pub length_m: f64,
     /// Number of linearisations (QP solves) used.
     pub iterations: usize,
-    /// Largest |predicted − actual| curvature after the last solve, 1/m.
+    /// Largest |predicted − actual| curvature over the samples after the last step, 1/m: how
+    /// far the last linearisation was from the path it produced (small once converged).
     pub curvature_error_per_m: f64,
 }
 
@@ -86,7 +88,7 @@ impl Raceline {
     /// linear interpolation between the samples, m. Zero for an empty raceline.
     pub fn offset_at(&self, s: f64) -> f64 {
         let count = self.offset_m.len();
-        if count == 0 || !(self.length_m > 0.0) || !s.is_finite() {
+        if count == 0 || self.length_m.is_nan() || self.length_m <= 0.0 || !s.is_finite() {
             return 0.0;
         }
         let step = self.length_m / count as f64;
@@ -162,12 +164,13 @@ impl std::error::Error for RacelineError {}
 /// The minimum-curvature raceline of `track` keeping the car centre `clearance_m` (m) from
 /// each edge.
 ///
-/// Minimises the discrete bending energy Σ κ_i²·h_i (≈ ∫κ² ds of the raceline, κ_i the
-/// three-point circle curvature and h_i the local spacing of the raceline polyline) by
-/// Gauss–Newton: each iteration linearises the residuals √h_i·κ_i in the offset changes and
-/// solves the box QP; a step that does not lower the true energy is halved until it does.
-/// Stops when a full step's curvature prediction is within `tolerance_per_m` everywhere, or
-/// after `max_iterations`.
+/// Each iteration linearises the energy residuals around the current path and solves the box
+/// QP for the offset change; a step that does not lower the true energy is halved (up to
+/// [`MAX_HALVINGS`] times) until it does. Stops after a full step whose curvature prediction
+/// is within `tolerance_per_m` everywhere, when no step lowers the energy any more, or after
+/// `max_iterations` linearisations. Errors: invalid options or clearance, a lap too short or
+/// long for the step, a sample where the track is narrower than twice the clearance, or a
+/// numerical breakdown; each names the offending value.
 pub fn min_curvature(
     track: &Track,
     clearance_m: f64,
@@ -186,19 +189,25 @@ pub fn min_curvature(
         let lin = Linearisation::around(&samples.path(&alpha), &samples.normal);
         let step = solve_step(&samples, &lin.residual, &alpha, &mut dual)?;
         let Some(accepted) = line_search(&samples, &lin.residual, &alpha, &step, energy) else {
-            // Even tiny steps no longer lower the energy: the optimum to rounding.
-            error = 0.0;
+            // Not even a small fraction of the step lowers the energy: the optimum to rounding
+            // (the step is tiny) or a model too poor to follow (its error says which).
+            error = curvature_error(&lin.kappa, &step, &samples.path(&samples.clamp(&alpha, &step, 1.0)));
             break;
         };
         error = curvature_error(&lin.kappa, &accepted.delta, &samples.path(&accepted.alpha));
-        eprintln!("DEBUG GN it {iterations} tau {} energy {} err {error:e}", accepted.tau, accepted.energy);
         alpha = accepted.alpha;
         energy = accepted.energy;
         if accepted.tau == 1.0 && error < options.tolerance_per_m {
             break;
         }
     }
-    Ok(Raceline { s_m: samples.s, offset_m: alpha, length_m: track.length(), iterations, curvature_error_per_m: error })
+    Ok(Raceline {
+        s_m: samples.s,
+        offset_m: alpha,
+        length_m: track.length(),
+        iterations,
+        curvature_error_per_m: error,
+    })
 }
 
 fn check_options(clearance_m: f64, options: &RacelineOptions) -> Result<(), RacelineError> {
@@ -212,7 +221,7 @@ fn check_options(clearance_m: f64, options: &RacelineOptions) -> Result<(), Race
     if options.max_iterations == 0 {
         return invalid("max_iterations", 0.0, "at least 1");
     }
-    if !(options.tolerance_per_m > 0.0) {
+    if options.tolerance_per_m.is_nan() || options.tolerance_per_m <= 0.0 {
         return invalid("tolerance_per_m", options.tolerance_per_m, "a curvature > 0 1/m");
     }
     Ok(())
@@ -268,6 +277,11 @@ impl Samples {
     fn path(&self, alpha: &[f64]) -> Vec<DVec2> {
         self.center.iter().zip(&self.normal).zip(alpha).map(|((c, m), a)| *c + *m * *a).collect()
     }
+
+    /// α + τ·δ kept inside the bounds (it is already, up to rounding), m.
+    fn clamp(&self, alpha: &[f64], delta: &[f64], tau: f64) -> Vec<f64> {
+        (0..alpha.len()).map(|i| (alpha[i] + tau * delta[i]).max(self.lo[i]).min(self.hi[i])).collect()
+    }
 }
 
 /// The ADMM dual carried from one QP to the next as a warm start, with the ρ it is scaled by.
@@ -276,13 +290,18 @@ struct Dual {
     rho: Option<f64>,
 }
 
-/// One QP: the change δ of the offsets minimising the linearised energy ‖r + B δ‖² within the
+/// One QP: the change δ of the offsets minimising the linearised energy ‖r₀ + B δ‖² within the
 /// bounds shifted by the current offsets `alpha`.
-fn solve_step(samples: &Samples, residual: &Rows, alpha: &[f64], dual: &mut Dual) -> Result<Vec<f64>, RacelineError> {
+fn solve_step(
+    samples: &Samples,
+    residual: &Rows,
+    alpha: &[f64],
+    dual: &mut Dual,
+) -> Result<Vec<f64>, RacelineError> {
     let n = alpha.len();
     let hessian = residual.normal_matrix();
     let gradient = residual.transpose_times(&residual.value);
-    let rho = rho_per_diagonal() * hessian[0].iter().sum::<f64>() / n as f64;
+    let rho = RHO_PER_DIAGONAL * hessian[0].iter().sum::<f64>() / n as f64;
     if !(rho > 0.0 && rho.is_finite()) {
         return Err(RacelineError::Numerical { message: format!("the ADMM penalty came out as {rho}") });
     }
@@ -294,11 +313,14 @@ fn solve_step(samples: &Samples, residual: &Rows, alpha: &[f64], dual: &mut Dual
     let lo: Vec<f64> = (0..n).map(|i| samples.lo[i] - alpha[i]).collect();
     let hi: Vec<f64> = (0..n).map(|i| samples.hi[i] - alpha[i]).collect();
     let qp = BoxQp { hessian: &hessian, gradient: &gradient, lo: &lo, hi: &hi };
-    let solution = qp::solve(&qp, rho, &mut dual.u, admm_iterations()).map_err(|e| RacelineError::Numerical {
+    let step = qp::solve(&qp, rho, &mut dual.u, ADMM_ITERATIONS).map_err(|e| RacelineError::Numerical {
         message: format!("the QP matrix cannot be factorised: {e:?}"),
     })?;
-    eprintln!("DEBUG admm {} newton {} conv {}", solution.admm_iterations, solution.newton_steps, solution.converged);
-    Ok(solution.x)
+    if step.iter().all(|d| d.is_finite()) {
+        Ok(step)
+    } else {
+        Err(RacelineError::Numerical { message: "the QP step is not finite".to_owned() })
+    }
 }
 
 /// A step accepted by [`line_search`].
@@ -315,12 +337,17 @@ struct Accepted {
 
 /// The largest of τ = 1, ½, ¼, … for which α + τδ lowers the energy by at least [`ARMIJO`]
 /// times the decrease the linear model predicts for it; `None` when none does.
-fn line_search(samples: &Samples, residual: &Rows, alpha: &[f64], step: &[f64], energy: f64) -> Option<Accepted> {
+fn line_search(
+    samples: &Samples,
+    residual: &Rows,
+    alpha: &[f64],
+    step: &[f64],
+    energy: f64,
+) -> Option<Accepted> {
     let mut tau = 1.0;
     for _ in 0..=MAX_HALVINGS {
         let delta: Vec<f64> = step.iter().map(|d| tau * d).collect();
-        let trial: Vec<f64> =
-            (0..alpha.len()).map(|i| (alpha[i] + delta[i]).max(samples.lo[i]).min(samples.hi[i])).collect();
+        let trial = samples.clamp(alpha, step, tau);
         let predicted = energy - residual.predict(&delta).iter().map(|r| r * r).sum::<f64>();
         let trial_energy = curvature::energy(&samples.path(&trial));
         if trial_energy < energy && energy - trial_energy >= ARMIJO * predicted {
@@ -331,12 +358,104 @@ fn line_search(samples: &Samples, residual: &Rows, alpha: &[f64], step: &[f64], 
     None
 }
 
-/// Largest |κ(0) + A δ − κ(new path)|, 1/m.
+/// Largest |κ₀ + A δ − κ(new path)| over the samples, 1/m.
 fn curvature_error(kappa: &Rows, delta: &[f64], path: &[DVec2]) -> f64 {
     let predicted = kappa.predict(delta);
     let actual = curvature::menger_all(path);
-    let r = predicted.iter().zip(&actual).map(|(p, a)| (p - a).abs()).fold(0.0, f64::max);
-    let at = (0..path.len()).find(|&i| (predicted[i] - actual[i]).abs() == r).unwrap();
-    eprintln!("DEBUG worst at {at}: pred {} act {} delta {:?}", predicted[at], actual[at], &delta[at.saturating_sub(2)..(at + 3).min(path.len())]);
-    r
+    predicted.iter().zip(&actual).map(|(p, a)| (p - a).abs()).fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    /// A stadium (two 200 m straights joined by half circles of radius 50 m), anticlockwise,
+    /// 12 m wide, a point about every 5 m, as racetrack-database CSV text.
+    fn stadium_csv() -> String {
+        let (straight, radius) = (200.0, 50.0);
+        let mut text = String::from("# x_m,y_m,w_tr_right_m,w_tr_left_m\n");
+        let mut push = |p: DVec2| text.push_str(&format!("{},{},6,6\n", p.x, p.y));
+        for k in 0..40 {
+            push(DVec2::new(-straight / 2.0 + straight * k as f64 / 40.0, -radius));
+        }
+        for k in 0..31 {
+            let a = -core::f64::consts::FRAC_PI_2 + core::f64::consts::PI * k as f64 / 31.0;
+            push(DVec2::new(straight / 2.0 + radius * libm::cos(a), radius * libm::sin(a)));
+        }
+        for k in 0..40 {
+            push(DVec2::new(straight / 2.0 - straight * k as f64 / 40.0, radius));
+        }
+        for k in 0..31 {
+            let a = core::f64::consts::FRAC_PI_2 + core::f64::consts::PI * k as f64 / 31.0;
+            push(DVec2::new(-straight / 2.0 + radius * libm::cos(a), radius * libm::sin(a)));
+        }
+        text
+    }
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn a_stadium_gets_a_feasible_symmetric_raceline_with_less_bending() {
+        let track = Track::parse("stadium.csv", &stadium_csv()).unwrap();
+        let clearance = 1.2;
+        let raceline = min_curvature(&track, clearance, &RacelineOptions::default()).unwrap();
+        assert_eq!(raceline.s_m.len(), libm::round(track.length() / 3.0) as usize);
+        for (&s, &n) in raceline.s_m.iter().zip(&raceline.offset_m) {
+            assert!(
+                n >= clearance - track.w_right_at(s) && n <= track.w_left_at(s) - clearance,
+                "{n} at {s}"
+            );
+        }
+        let centre: Vec<DVec2> = raceline.s_m.iter().map(|&s| track.line().position(s)).collect();
+        let points = raceline.points(&track);
+        assert!(curvature::energy(&points) < 0.9 * curvature::energy(&centre));
+        assert!(raceline.curvature_error_per_m < 1e-4, "{}", raceline.curvature_error_per_m);
+        // The stadium is symmetric under a half turn, which maps s to s + L/2: so is the line.
+        let half = raceline.s_m.len() / 2;
+        for i in 0..half {
+            let (a, b) = (raceline.offset_m[i], raceline.offset_m[i + half]);
+            assert!((a - b).abs() < 1e-3, "offsets {a} and {b} half a lap apart");
+        }
+        // Like a ring's, the line is pushed outwards (right): along the straights onto the
+        // outer clearance, through the half circles inwards but not all the way.
+        let mid_straight = raceline.offset_at(100.0);
+        assert!(
+            (mid_straight - (clearance - 6.0)).abs() < 1e-4,
+            "offset {mid_straight} halfway along a straight"
+        );
+        assert!(raceline.offset_m.iter().all(|&n| n < 0.0));
+    }
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn offsets_interpolate_linearly_and_wrap_around_the_lap() {
+        let raceline = Raceline {
+            s_m: vec![0.0, 1.0, 2.0, 3.0],
+            offset_m: vec![0.0, 1.0, 3.0, -1.0],
+            length_m: 4.0,
+            iterations: 1,
+            curvature_error_per_m: 0.0,
+        };
+        assert_eq!(raceline.offset_at(1.5), 2.0);
+        assert_eq!(raceline.offset_at(3.5), -0.5);
+        assert_eq!(raceline.offset_at(-0.5), -0.5);
+        assert_eq!(raceline.offset_at(9.0), 1.0);
+        assert_eq!(raceline.offset_at(f64::NAN), 0.0);
+    }
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn bad_options_are_errors_that_name_the_value() {
+        let track = Track::parse("stadium.csv", &stadium_csv()).unwrap();
+        let options = RacelineOptions::default();
+        let cases = [
+            (min_curvature(&track, -1.0, &options), "clearance_m = -1"),
+            (min_curvature(&track, 1.0, &RacelineOptions { step_m: 0.0, ..options }), "step_m = 0"),
+            (min_curvature(&track, 1.0, &RacelineOptions { step_m: 500.0, ..options }), "500 m step"),
+            (min_curvature(&track, 1.0, &RacelineOptions { max_iterations: 0, ..options }), "max_iterations"),
+            (min_curvature(&track, 1.0, &RacelineOptions { tolerance_per_m: f64::NAN, ..options }), "NaN"),
+            (min_curvature(&track, 6.5, &options), "clearance of 6.5 m"),
+        ];
+        for (result, needle) in cases {
+            let message = result.unwrap_err().to_string();
+            assert!(message.contains(needle), "`{message}` should mention `{needle}`");
+        }
+    }
 }

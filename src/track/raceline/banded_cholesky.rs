@@ -69,41 +69,28 @@ impl CyclicBandCholesky {
         Ok(f)
     }
 
-    /// Matrix size.
-    pub fn len(&self) -> usize {
-        self.n
-    }
-
-    /// Always false: a factor has at least `2p + 1` rows.
-    pub fn is_empty(&self) -> bool {
-        self.n == 0
-    }
-
-    /// Solves `M x = b` in place (`b` becomes `x`). `b` must have length [`Self::len`].
+    /// Solves `M x = b` in place (`b` becomes `x`). `b` must have the matrix size.
     pub fn solve_in_place(&self, b: &mut [f64]) {
         debug_assert_eq!(b.len(), self.n);
         // Forward: L y = b, row by row.
         for i in 0..self.n {
-            let mut sum = b[i];
-            for j in self.first_col(i)..i {
-                sum -= self.get(i, j) * b[j];
-            }
-            b[i] = sum / self.get(i, i);
+            let start = self.first_col(i);
+            let known: f64 = b[start..i].iter().enumerate().map(|(k, y)| self.get(i, start + k) * y).sum();
+            b[i] = (b[i] - known) / self.get(i, i);
         }
         // Backward: Lᵀ x = y, column by column, so only stored entries of L are read.
         for i in (0..self.n).rev() {
             b[i] /= self.get(i, i);
-            let xi = b[i];
-            for j in self.first_col(i)..i {
-                b[j] -= self.get(i, j) * xi;
+            let (start, xi) = (self.first_col(i), b[i]);
+            for (k, y) in b[start..i].iter_mut().enumerate() {
+                *y -= self.get(i, start + k) * xi;
             }
         }
     }
 
     /// Computes `L[i][j]` from `M[i][j]` and the already known entries to its left.
     fn fill_entry(&mut self, diagonals: &[Vec<f64>], i: usize, j: usize) -> Result<(), FactorError> {
-        // Row j's structure starts at first_col(j); row i's at first_col(i) ≤ that when i is a
-        // tail row, so the common columns start at the later of the two.
+        // Only columns stored in both rows contribute: from the later of their first columns.
         let start = self.first_col(i).max(self.first_col(j));
         let mut sum = matrix_entry(diagonals, self.n, i, j);
         for k in start..j {
@@ -159,6 +146,7 @@ fn matrix_entry(diagonals: &[Vec<f64>], n: usize, i: usize, j: usize) -> f64 {
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)] // the dense reference code reads best with indices
 mod tests {
     use super::*;
     use wasm_bindgen_test::wasm_bindgen_test;

@@ -34,7 +34,7 @@ pub fn menger_gradient(a: DVec2, b: DVec2, c: DVec2) -> MengerGradient {
     let (u, v, w) = (b - a, c - b, c - a);
     let (uu, vv, ww) = (u.length_squared(), v.length_squared(), w.length_squared());
     let d = (uu * vv * ww).sqrt();
-    if !(d > 0.0) {
+    if d.is_nan() || d <= 0.0 {
         return MengerGradient { kappa: 0.0, da: DVec2::ZERO, db: DVec2::ZERO, dc: DVec2::ZERO };
     }
     let kappa = 2.0 * u.perp_dot(v) / d;
@@ -49,6 +49,11 @@ pub fn menger_gradient(a: DVec2, b: DVec2, c: DVec2) -> MengerGradient {
     }
 }
 
+/// x², written out: `powi` may be computed differently on native and wasm targets.
+fn square(x: f64) -> f64 {
+    x * x
+}
+
 /// Local spacing at vertex `b`: the mean of the two neighbouring step lengths, m.
 fn spacing(a: DVec2, b: DVec2, c: DVec2) -> f64 {
     0.5 * (a.distance(b) + b.distance(c))
@@ -61,7 +66,8 @@ pub fn energy(p: &[DVec2]) -> f64 {
     (0..n)
         .map(|i| {
             let (a, b, c) = (p[(i + n - 1) % n], p[i], p[(i + 1) % n]);
-            menger(a, b, c).powi(2) * spacing(a, b, c)
+            let kappa = menger(a, b, c);
+            kappa * kappa * spacing(a, b, c)
         })
         .sum()
 }
@@ -102,7 +108,8 @@ impl Rows {
         let n = self.value.len();
         let (a_m, a_0, a_p) = (&self.sub, &self.diag, &self.sup);
         let next = |j: usize| (j + 1) % n;
-        let main = (0..n).map(|j| a_m[next(j)].powi(2) + a_0[j].powi(2) + a_p[(j + n - 1) % n].powi(2)).collect();
+        let main =
+            (0..n).map(|j| square(a_m[next(j)]) + square(a_0[j]) + square(a_p[(j + n - 1) % n])).collect();
         let first = (0..n).map(|j| a_0[j] * a_p[j] + a_m[next(j)] * a_0[next(j)]).collect();
         let second = (0..n).map(|j| a_m[next(j)] * a_p[next(j)]).collect();
         vec![main, first, second]
@@ -112,7 +119,9 @@ impl Rows {
     pub fn transpose_times(&self, v: &[f64]) -> Vec<f64> {
         let n = v.len();
         let (prev, next) = (|j: usize| (j + n - 1) % n, |j: usize| (j + 1) % n);
-        (0..n).map(|j| self.sup[prev(j)] * v[prev(j)] + self.diag[j] * v[j] + self.sub[next(j)] * v[next(j)]).collect()
+        (0..n)
+            .map(|j| self.sup[prev(j)] * v[prev(j)] + self.diag[j] * v[j] + self.sub[next(j)] * v[next(j)])
+            .collect()
     }
 }
 
@@ -164,6 +173,7 @@ impl Linearisation {
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)] // the dense reference code reads best with indices
 mod tests {
     use super::*;
     use wasm_bindgen_test::wasm_bindgen_test;
@@ -213,7 +223,9 @@ mod tests {
                 DVec2::new(r * libm::cos(a), r * libm::sin(a))
             })
             .collect();
-        let directions = (0..n).map(|k| DVec2::from_angle(0.4 * k as f64 + 1.0)).collect();
+        let directions = (0..n)
+            .map(|k| DVec2::new(libm::cos(0.4 * k as f64 + 1.0), libm::sin(0.4 * k as f64 + 1.0)))
+            .collect();
         (points, directions)
     }
 
