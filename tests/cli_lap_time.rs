@@ -8,7 +8,11 @@ const BIN: &str = env!("CARGO_BIN_EXE_overtake");
 
 fn run(args: &[&str]) -> (Option<i32>, String, String) {
     let out = Command::new(BIN).args(args).current_dir(env!("CARGO_MANIFEST_DIR")).output().unwrap();
-    (out.status.code(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 fn lap_json(args: &[&str]) -> serde_json::Value {
@@ -74,7 +78,10 @@ fn bad_input_exits_with_code_two_and_one_line() {
         (vec!["lap-time"], "--track FILE is required"),
         (vec!["lap-time", "--track", "nope.csv"], "cannot read the file"),
         (vec!["lap-time", "--track", "tracks/oval.json", "--line", "diagonal"], "--line `diagonal`"),
-        (vec!["lap-time", "--track", "tracks/oval.json", "--vehicle", &bad_vehicle], "unknown field `wheels`"),
+        (
+            vec!["lap-time", "--track", "tracks/oval.json", "--vehicle", &bad_vehicle],
+            "unknown field `wheels`",
+        ),
         (vec!["lap-time", "--track", "tracks/index.json"], "tracks/index.json"),
         (vec!["raceline", "--track", "tracks/oval.json"], "--out FILE.json is required"),
         (vec!["lap-time", "--track", "tracks/oval.json", "--speed", "3"], "unknown option `--speed`"),

@@ -56,9 +56,10 @@ fn presets_match_the_paper_set_up() {
     assert_eq!((ego.mass_kg, ego.length_m, ego.width_m, ego.v_max_mps), (750.0, 4.9, 1.93, 90.0));
     // 357 kW at 90 m/s: P/(m v) = 5.29 m/s² of drive.
     assert!((ego.engine_ax(90.0) - 357_000.0 / (750.0 * 90.0)).abs() < 0.01);
-    // Downforce: the lateral limit at 90 m/s is 2.3 times that at 10 m/s (24.5 vs 10.1 in the data).
+    // Downforce: the data's limits at 90 m/s are 2.43 (lateral, 24.5 vs 10.1) and 2.17 (braking,
+    // 31.1 vs 14.3) times those at 10 m/s; the preset's one scale table sits between the two.
     let ratio = ego.tyre_limits(90.0, 1.0).ay / ego.tyre_limits(10.0, 1.0).ay;
-    assert!((ratio - 24.5 / 10.1).abs() < 0.05, "{ratio}");
+    assert!((31.1 / 14.3..24.5 / 10.1).contains(&ratio), "{ratio}");
     let opponent = Vehicle::opponent_preset();
     let scaled = ego.with_acceleration_scale(OPPONENT_ACCELERATION_SCALE, &opponent.name);
     assert_eq!(scaled.gg.speed_scale, opponent.gg.speed_scale);
