@@ -6,6 +6,8 @@
 
 pub mod dynamics;
 pub mod geometry;
+pub mod planner;
+pub mod sim;
 pub mod track;
 pub mod vehicle;
 pub mod view;

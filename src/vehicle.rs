@@ -101,7 +101,7 @@ impl TyreLimits {
     /// 1 is the limit.
     pub fn utilisation(&self, ax: f64, ay: f64) -> f64 {
         let ax_lim = if ax >= 0.0 { self.ax_forward } else { self.ax_braking };
-        libm::pow(ax.abs() / ax_lim, self.p) + libm::pow(ay.abs() / self.ay, self.p)
+        power(ax.abs() / ax_lim, self.p) + power(ay.abs() / self.ay, self.p)
     }
 
     /// The longitudinal tyre acceleration left while using `ay` laterally, m/s² (≥ 0):
@@ -248,4 +248,18 @@ fn interpolate(rows: &[[f64; 2]], x: f64) -> f64 {
     }
     let ([x0, y0], [x1, y1]) = (rows[k - 1], rows[k]);
     y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+}
+
+/// x^p for x ≥ 0, exact and fast for the common exponents 1, 1.5 and 2 (the planner evaluates
+/// it at every trajectory point).
+fn power(x: f64, p: f64) -> f64 {
+    if p == 2.0 {
+        x * x
+    } else if p == 1.5 {
+        x * libm::sqrt(x)
+    } else if p == 1.0 {
+        x
+    } else {
+        libm::pow(x, p)
+    }
 }

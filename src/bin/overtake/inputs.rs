@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use overtake::geometry::SmoothLoop;
+use overtake::planner::WeightSet;
 use overtake::track::{Track, reference};
 use overtake::vehicle::Vehicle;
 
@@ -42,4 +43,21 @@ pub fn raceline_offsets(
 pub fn raceline_path(track: &Track, vehicle: &Vehicle, command: &str) -> Result<SmoothLoop, Failure> {
     let (offsets, _) = raceline_offsets(track, vehicle, command)?;
     Ok(reference::raceline_loop(track, &offsets))
+}
+
+/// Five comma-separated weights `w_rl,w_v,w_a,w_pr,w_c` (`--weights`).
+pub fn weights(list: &str, command: &str) -> Result<WeightSet, Failure> {
+    let values: Vec<&str> = list.split(',').map(str::trim).collect();
+    if values.len() != 5 {
+        return Err(Failure::usage(format!(
+            "{command}: --weights `{list}` needs 5 comma-separated numbers (w_rl,w_v,w_a,w_pr,w_c)"
+        )));
+    }
+    let mut w = [0.0; 5];
+    for (slot, text) in w.iter_mut().zip(&values) {
+        *slot = text
+            .parse()
+            .map_err(|_| Failure::usage(format!("{command}: --weights value `{text}` is not a number")))?;
+    }
+    WeightSet::from_array(w).map_err(|e| Failure::usage(format!("{command}: --weights: {e}")))
 }

@@ -5,9 +5,13 @@ mod args;
 #[cfg(not(target_arch = "wasm32"))]
 mod author;
 #[cfg(not(target_arch = "wasm32"))]
+mod bench;
+#[cfg(not(target_arch = "wasm32"))]
 mod failure;
 #[cfg(not(target_arch = "wasm32"))]
 mod inputs;
+#[cfg(not(target_arch = "wasm32"))]
+mod lap;
 #[cfg(not(target_arch = "wasm32"))]
 mod lap_time;
 #[cfg(not(target_arch = "wasm32"))]
@@ -24,6 +28,10 @@ commands:
   author --layout FILE --out FILE.json          build a track file from a layout of straights and arcs
   lap-time --track FILE [--line raceline|centerline] [--vehicle FILE] [--json]
                                                 lap time of the speed profile
+  lap --track FILE --mode nr|ag|cd|custom [--weights W,W,W,W,W] [--vehicle FILE] [--json]
+                                                one car drives one lap with the planner
+  bench planner [--grid 15x40] [--relative] [--track FILE] [--runs N] [--json]
+                                                time one planning cycle with one opponent ahead
   raceline --track FILE [--vehicle FILE] --out FILE.json
                                                 optimise the raceline, write a track file caching it
   help                                          this text";
@@ -39,6 +47,8 @@ fn main() {
         "serve" => serve::main(rest),
         "author" => author::main(rest),
         "lap-time" => lap_time::main(rest),
+        "lap" => lap::main(rest),
+        "bench" => bench::main(rest),
         "raceline" => raceline_cmd::main(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");

@@ -1,0 +1,93 @@
+//! `overtake bench planner [--grid LxS] [--relative] [--track FILE] [--runs N] [--json]`: times
+//! one full planning cycle (ego on the raceline, one slower opponent 30 m ahead), repeated.
+
+use std::time::Instant;
+
+use overtake::planner::{self, FrenetState, PlannerConfig, Prediction, ReferenceLine, WeightSet};
+use overtake::track::Track;
+use overtake::vehicle::Vehicle;
+
+use crate::args::{self, Spec};
+use crate::failure::Failure;
+use crate::inputs;
+
+const SPEC: Spec = Spec { options: &["grid", "track", "runs"], flags: &["relative", "json"] };
+/// Where on the lap the benchmark's ego starts, m.
+const EGO_START_M: f64 = 500.0;
+/// Gap to the opponent ahead, m.
+const OPPONENT_GAP_M: f64 = 30.0;
+
+/// Runs `overtake bench <what>` with the arguments after `bench`.
+pub fn main(argv: &[String]) -> Result<(), Failure> {
+    let Some((what, rest)) = argv.split_first() else {
+        return Err(Failure::usage("bench: say what to time: `overtake bench planner`"));
+    };
+    if what != "planner" {
+        return Err(Failure::usage(format!("bench: unknown benchmark `{what}` (known: planner)")));
+    }
+    let parsed = args::parse("bench planner", rest, &SPEC)?;
+    let mut config = PlannerConfig { relative: parsed.flag("relative"), ..PlannerConfig::default() };
+    if let Some(grid) = parsed.value("grid") {
+        let parts: Option<Vec<usize>> = grid.split('x').map(|p| p.parse().ok()).collect();
+        match parts.as_deref() {
+            Some([lateral, speed]) => (config.lateral_samples, config.speed_samples) = (*lateral, *speed),
+            _ => return Err(Failure::usage(format!("bench planner: --grid `{grid}` must look like 15x40"))),
+        }
+    }
+    config.validate().map_err(|e| Failure::usage(format!("bench planner: --grid: {e}")))?;
+    let runs: usize = parsed.parse_or("runs", 200, "a whole number")?;
+    if runs == 0 {
+        return Err(Failure::usage("bench planner: --runs must be at least 1"));
+    }
+    let track = match parsed.value("track") {
+        Some(_) => inputs::track(&parsed, "bench planner")?,
+        None => Track::parse("tracks/yas_marina.json", include_str!("../../../tracks/yas_marina.json"))
+            .map_err(|e| Failure::runtime(e.to_string()))?,
+    };
+    let vehicle = Vehicle::ego_preset();
+    let reference = ReferenceLine::for_track(&track, &vehicle).map_err(Failure::usage)?;
+    let v = reference.road(EGO_START_M).v_ref;
+    let ego = FrenetState { s: EGO_START_M, s_dot: v, ..FrenetState::default() };
+    let opponent = FrenetState { s: EGO_START_M + OPPONENT_GAP_M, s_dot: 0.8 * v, ..FrenetState::default() };
+    let prediction =
+        Prediction::constant_speed(&opponent, &config.times(), vehicle.length_m, vehicle.width_m);
+    let mut micros = Vec::with_capacity(runs);
+    let mut feasible = 0;
+    for _ in 0..runs {
+        let started = Instant::now();
+        let plan = planner::plan(
+            &reference,
+            &vehicle,
+            &config,
+            &ego,
+            std::slice::from_ref(&prediction),
+            &WeightSet::NR,
+        );
+        micros.push(started.elapsed().as_secs_f64() * 1e6);
+        feasible = plan.feasible();
+    }
+    micros.sort_by(f64::total_cmp);
+    let median = micros[runs / 2];
+    let candidates = config.candidates();
+    if parsed.flag("json") {
+        let out = serde_json::json!({
+            "candidates": candidates,
+            "points_per_candidate": config.points,
+            "cycle_us_median": median,
+            "cycle_us_min": micros[0],
+            "per_candidate_ns": median * 1e3 / candidates as f64,
+            "feasible": feasible,
+            "runs": runs,
+            "track": track.name(),
+        });
+        println!("{out}");
+    } else {
+        println!(
+            "planner cycle, {candidates} candidates x {} points on {}: median {median:.0} us ({:.0} ns per candidate), {feasible} feasible, {runs} runs",
+            config.points,
+            track.name(),
+            median * 1e3 / candidates as f64
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,302 @@
+//! Stages 3 and 4 for a group of candidates: Cartesian conversion of every point, the five
+//! hard checks, and the five cost terms integrated with the trapezoid rule on the time grid.
+//!
+//! Per point, with q = 1 − κ·n, n' = ṅ/ṡ, n'' = (n̈ − n'·s̈)/ṡ² and tan χ = n'/q:
+//! v = √(q²ṡ² + ṅ²), path curvature κ_p = ((n'' + (κ'n + κn')·tan χ)·cos²χ/q + κ)·cos χ/q,
+//! a_x = dv/dt = (qṡ(q̇ṡ + qs̈) + ṅn̈)/v with q̇ = −(κ'ṡn + κṅ), a_y = κ_p·v².
+//!
+//! Cost terms (unweighted; the weight set multiplies them):
+//! - c_rl = n²·t/T: squared offset from the raceline, ramped in so the start (fixed by the
+//!   previous plan) is not charged;
+//! - c_v = (v − v_ref)², over-speed counted 4× (2× on the difference);
+//! - c_a = (u/u_max)⁸ of tyre utilisation u: negligible at moderate use, steep near the limit
+//!   (the hard check still rejects u > 1);
+//! - c_pr = Σ_opp exp(−k_s·Δs² − k_n·Δn²)·exp(−4(t/T)²), Δs wrapped at the lap;
+//! - c_c = Σ_opp (|Δv| + 1 m/s)/max(t, 0.1 s)² at points where the footprints overlap in the
+//!   Frenet frame (|Δs| < (L₁+L₂)/2 + margin, |Δn| < (W₁+W₂)/2 + margin): soon and fast is worst.
+
+use super::sampling::Group;
+use super::{Candidates, Check, Failure, Prediction, ReferenceLine, WeightSet};
+use crate::vehicle::Vehicle;
+
+/// The scalings inside the cost terms (the paper gives only the weights).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CostScales {
+    /// Longitudinal decay of the proximity Gaussian k_s, 1/m².
+    pub proximity_ks: f64,
+    /// Lateral decay of the proximity Gaussian k_n, 1/m².
+    pub proximity_kn: f64,
+    /// Extra distance added to the footprints for the collision check, m.
+    pub collision_margin_m: f64,
+    /// Factor on the squared speed excess above the raceline speed.
+    pub overspeed_factor: f64,
+}
+
+impl Default for CostScales {
+    fn default() -> CostScales {
+        CostScales { proximity_ks: 0.012, proximity_kn: 0.2, collision_margin_m: 0.5, overspeed_factor: 4.0 }
+    }
+}
+
+/// The five integrated, unweighted cost terms of one candidate.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TermCosts {
+    /// ∫ c_rl dt, m²·s.
+    pub raceline: f64,
+    /// ∫ c_v dt, m²/s.
+    pub velocity: f64,
+    /// ∫ c_a dt, s.
+    pub acceleration: f64,
+    /// ∫ c_pr dt, s.
+    pub proximity: f64,
+    /// ∫ c_c dt, m/s².
+    pub collision: f64,
+}
+
+impl TermCosts {
+    /// The terms in the paper's order.
+    pub fn as_array(&self) -> [f64; 5] {
+        [self.raceline, self.velocity, self.acceleration, self.proximity, self.collision]
+    }
+
+    /// Σ wᵢ·Cᵢ.
+    pub fn weighted(&self, w: &WeightSet) -> f64 {
+        self.as_array().iter().zip(w.as_array()).map(|(c, w)| c * w).sum()
+    }
+}
+
+/// Slack of the track-limits check, m: the room to the edges comes from projecting the
+/// reference line onto the centreline, good to about a centimetre, and the raceline itself runs
+/// exactly at the clearance at its apexes, where a candidate following it must not fail.
+const TRACK_LIMIT_SLACK_M: f64 = 0.02;
+
+/// Reference-line data at one time point of a longitudinal profile, shared by its group.
+pub struct Station {
+    /// Time, s.
+    pub t: f64,
+    /// s, ṡ, s̈ of the longitudinal profile.
+    pub lon: [f64; 3],
+    /// Reference-line point at s, m.
+    pub pos: glam::DVec2,
+    /// Left unit normal at s.
+    pub normal: glam::DVec2,
+    /// Reference curvature κ, 1/m, and dκ/ds, 1/m².
+    pub kappa: [f64; 2],
+    /// Road data at s.
+    pub road: super::RoadPoint,
+    /// sin and cos of pitch and bank: (sin μ, cos μ, sin φ, cos φ).
+    trig: [f64; 4],
+    /// Road-frame rates along the reference.
+    rates: crate::track::RoadRates,
+}
+
+impl Station {
+    /// The reference data at time `t` of the longitudinal profile `lon`.
+    pub fn new(reference: &ReferenceLine, lon: &super::Polynomial, t: f64) -> Station {
+        let [s, s_dot, s_ddot] = lon.eval(t);
+        let p = reference.line().at(s);
+        let road = reference.road(s);
+        let a = &road.attitude;
+        let trig = if reference.is_3d() {
+            [libm::sin(a.pitch), libm::cos(a.pitch), libm::sin(a.bank), libm::cos(a.bank)]
+        } else {
+            [0.0, 1.0, 0.0, 1.0]
+        };
+        Station {
+            t,
+            lon: [s, s_dot, s_ddot],
+            pos: p.pos,
+            normal: p.normal(),
+            kappa: [p.kappa, p.dkappa],
+            rates: a.rates(p.kappa),
+            road,
+            trig,
+        }
+    }
+}
+
+/// Kinematics of one trajectory point in Cartesian terms.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointKinematics {
+    /// Position, m.
+    pub pos: glam::DVec2,
+    /// Speed, m/s.
+    pub v: f64,
+    /// Heading relative to the reference line χ, as (sin χ, cos χ).
+    pub chi: [f64; 2],
+    /// Path curvature, 1/m.
+    pub kappa: f64,
+    /// Longitudinal (tangential) acceleration, m/s².
+    pub ax: f64,
+    /// Lateral (normal) acceleration, m/s².
+    pub ay: f64,
+    /// Apparent ã_x, ã_y (m/s²) and load factor g̃/g.
+    pub apparent: crate::dynamics::Apparent,
+}
+
+/// The Cartesian kinematics at `station` with lateral state `[n, ṅ, n̈]`, or the check that
+/// makes the point meaningless (ṡ ≤ 0: no progress; 1 − κn ≤ 0: past the centre of curvature).
+pub fn kinematics(station: &Station, lat: [f64; 3], vehicle: &Vehicle) -> Result<PointKinematics, Check> {
+    let [n, n_dot, n_ddot] = lat;
+    let [_, s_dot, s_ddot] = station.lon;
+    let [kappa, dkappa] = station.kappa;
+    let q = 1.0 - kappa * n;
+    if q <= 0.0 {
+        return Err(Check::Curvature);
+    }
+    if s_dot <= 0.0 {
+        return Err(Check::Speed);
+    }
+    let n1 = n_dot / s_dot;
+    let n2 = (n_ddot - n1 * s_ddot) / (s_dot * s_dot);
+    let tan_chi = n1 / q;
+    let cos2 = 1.0 / (1.0 + tan_chi * tan_chi);
+    let cos_chi = libm::sqrt(cos2);
+    let sin_chi = tan_chi * cos_chi;
+    let kappa_path = ((n2 + (dkappa * n + kappa * n1) * tan_chi) * cos2 / q + kappa) * cos_chi / q;
+    let v = libm::sqrt(q * q * s_dot * s_dot + n_dot * n_dot);
+    let q_dot = -(dkappa * s_dot * n + kappa * n_dot);
+    let ax = (q * s_dot * (q_dot * s_dot + q * s_ddot) + n_dot * n_ddot) / v;
+    let ay = kappa_path * v * v;
+    // Apparent accelerations (see crate::dynamics) with the station's precomputed trig.
+    let [sm, cm, sp, cp] = station.trig;
+    let g = crate::vehicle::G_MPS2;
+    let r = &station.rates;
+    let vertical = g * cm * cp - (-r.x * sin_chi + r.y * cos_chi) * s_dot * v;
+    let apparent = crate::dynamics::Apparent {
+        ax: ax + vehicle.drag_decel(v) + g * (-sm * cos_chi + cm * sp * sin_chi),
+        ay: ay + g * (sm * sin_chi + cm * sp * cos_chi),
+        load: (vertical / g).max(crate::dynamics::MIN_LOAD_FACTOR),
+    };
+    Ok(PointKinematics {
+        pos: station.pos + station.normal * n,
+        v,
+        chi: [sin_chi, cos_chi],
+        kappa: kappa_path,
+        ax,
+        ay,
+        apparent,
+    })
+}
+
+/// The first check `point` fails, given its lateral offset `n` (m) and `recovery` (m): how far
+/// beyond the clearance the point may still be (see [`recovery_band`]).
+pub fn first_failed_check(
+    point: &PointKinematics,
+    n: f64,
+    station: &Station,
+    vehicle: &Vehicle,
+    recovery: f64,
+) -> Option<Check> {
+    let clearance = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M - recovery;
+    if point.kappa.abs() > vehicle.kappa_max_per_m {
+        Some(Check::Curvature)
+    } else if point.v > vehicle.v_max_mps {
+        Some(Check::Speed)
+    } else if n > station.road.w_left - clearance || n < clearance - station.road.w_right {
+        Some(Check::TrackLimits)
+    } else if point.apparent.ax > vehicle.engine_ax(point.v) {
+        Some(Check::Engine)
+    } else if utilisation(point, vehicle) > 1.0 {
+        Some(Check::Acceleration)
+    } else {
+        None
+    }
+}
+
+/// How far beyond the clearance a candidate may be at time `t` (s) when its start already is
+/// (after a fallback, or a start placed there): the start's excess, closing linearly to zero over
+/// the horizon `horizon` (s). Without it every candidate would fail at point 0 and the car could
+/// never steer back.
+pub fn recovery_band(start_excess: f64, t: f64, horizon: f64) -> f64 {
+    (start_excess * (1.0 - t / horizon)).max(0.0)
+}
+
+/// How far the lateral offset `n` (m) lies beyond the clearance at `station`, m (0 inside).
+fn excess(n: f64, station: &Station, vehicle: &Vehicle) -> f64 {
+    let clearance = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M;
+    (n - (station.road.w_left - clearance)).max(clearance - station.road.w_right - n).max(0.0)
+}
+
+/// Tyre utilisation of the point's apparent accelerations (1 = on the gg limit).
+pub fn utilisation(point: &PointKinematics, vehicle: &Vehicle) -> f64 {
+    vehicle.tyre_limits(point.v, point.apparent.load).utilisation(point.apparent.ax, point.apparent.ay)
+}
+
+/// Evaluates every candidate of `group` and appends it to `out`.
+pub fn group(
+    reference: &ReferenceLine,
+    vehicle: &Vehicle,
+    times: &[f64],
+    group: &Group,
+    opponents: &[Prediction],
+    scales: &CostScales,
+    out: &mut Candidates,
+) {
+    let horizon = times[times.len() - 1];
+    let dt = horizon / (times.len() - 1) as f64;
+    let stations: Vec<Station> = times.iter().map(|&t| Station::new(reference, &group.lon, t)).collect();
+    let fades: Vec<f64> = times.iter().map(|t| libm::exp(-4.0 * (t / horizon) * (t / horizon))).collect();
+    let lap = reference.length();
+    let start_excess = group.lat.first().map_or(0.0, |lat| excess(lat.eval(0.0)[0], &stations[0], vehicle));
+    for lat in &group.lat {
+        let mut failure: Option<Failure> = None;
+        let mut terms = TermCosts::default();
+        for (k, st) in stations.iter().enumerate() {
+            let state = lat.eval(st.t);
+            let n = state[0];
+            out.x.push(st.pos.x + st.normal.x * n);
+            out.y.push(st.pos.y + st.normal.y * n);
+            if failure.is_some() {
+                continue;
+            }
+            let point = match kinematics(st, state, vehicle) {
+                Ok(p) => p,
+                Err(check) => {
+                    failure = Some(Failure { check, point: k });
+                    continue;
+                }
+            };
+            let recovery = recovery_band(start_excess, st.t, horizon);
+            // Point 0 is the start state, fixed by the previous plan: no candidate can change it,
+            // so it is not held against any of them.
+            if let Some(check) = first_failed_check(&point, n, st, vehicle, recovery).filter(|_| k > 0) {
+                failure = Some(Failure { check, point: k });
+                continue;
+            }
+            let weight = if k == 0 || k + 1 == stations.len() { 0.5 * dt } else { dt };
+            let dv = point.v - st.road.v_ref;
+            let c_v = if dv > 0.0 { scales.overspeed_factor * dv * dv } else { dv * dv };
+            let u = utilisation(&point, vehicle);
+            let u2 = u * u;
+            let u8 = u2 * u2 * u2 * u2;
+            let (mut c_pr, mut c_c) = (0.0, 0.0);
+            for opp in opponents {
+                let mut ds = (opp.s[k] - st.lon[0]) % lap;
+                if ds > 0.5 * lap {
+                    ds -= lap;
+                } else if ds < -0.5 * lap {
+                    ds += lap;
+                }
+                let dn = opp.n[k] - n;
+                c_pr += libm::exp(-scales.proximity_ks * ds * ds - scales.proximity_kn * dn * dn) * fades[k];
+                let reach_s = 0.5 * (vehicle.length_m + opp.length_m) + scales.collision_margin_m;
+                let reach_n = 0.5 * (vehicle.width_m + opp.width_m) + scales.collision_margin_m;
+                if ds.abs() < reach_s && dn.abs() < reach_n {
+                    let soon = st.t.max(0.1);
+                    c_c += ((point.v - opp.v[k]).abs() + 1.0) / (soon * soon);
+                }
+            }
+            terms.raceline += weight * n * n * st.t / horizon;
+            terms.velocity += weight * c_v;
+            terms.acceleration += weight * u8;
+            terms.proximity += weight * c_pr;
+            terms.collision += weight * c_c;
+        }
+        out.failure.push(failure);
+        out.terms.push(terms);
+        out.total.push(0.0);
+        out.lon.push(group.lon);
+        out.lat.push(*lat);
+    }
+}

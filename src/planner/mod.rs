@@ -1,0 +1,266 @@
+//! The sampling-based Frenet planner of the paper's Section II-A, in four stages:
+//! start state → end-state sampling with quartic (longitudinal) and quintic (lateral)
+//! polynomials → Cartesian conversion with the five hard checks at every point → the
+//! five-term cost over the feasible candidates, cheapest chosen.
+//!
+//! Candidates are stored as a structure of arrays so the page can draw and explain all of
+//! them: points, status (first failed check and where), each cost term and the total.
+
+mod evaluate;
+mod polynomial;
+mod prediction;
+mod reference;
+mod sampling;
+mod weights;
+
+pub use evaluate::{
+    CostScales, PointKinematics, Station, TermCosts, first_failed_check, kinematics, recovery_band,
+    utilisation,
+};
+pub use polynomial::Polynomial;
+pub use prediction::Prediction;
+pub use reference::{ReferenceLine, RoadPoint};
+pub use weights::WeightSet;
+
+use crate::vehicle::Vehicle;
+
+/// The paper's fixed planning step: simulated time between two plans, s.
+pub const PLANNING_STEP_S: f64 = 0.35;
+
+/// Sampling grid and horizon.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlannerConfig {
+    /// Horizon T, s.
+    pub horizon_s: f64,
+    /// Points per candidate on an even time grid including 0 and T.
+    pub points: usize,
+    /// Lateral end offsets (including the raceline's own, n = 0).
+    pub lateral_samples: usize,
+    /// End speeds (including the raceline's speed at T).
+    pub speed_samples: usize,
+    /// Lowest sampled end speed, m/s.
+    pub v_end_min_mps: f64,
+    /// Add a second set of as many candidates whose end speeds are spread narrowly around the
+    /// raceline's (−12 to +6 m/s of it), doubling the grid as the TUMRT planner's relative set.
+    pub relative: bool,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> PlannerConfig {
+        PlannerConfig {
+            horizon_s: 3.0,
+            points: 30,
+            lateral_samples: 15,
+            speed_samples: 40,
+            v_end_min_mps: 1.0,
+            relative: false,
+        }
+    }
+}
+
+impl PlannerConfig {
+    /// The time of each trajectory point, s.
+    pub fn times(&self) -> Vec<f64> {
+        let last = (self.points - 1) as f64;
+        (0..self.points).map(|k| self.horizon_s * k as f64 / last).collect()
+    }
+
+    /// Number of candidates one plan evaluates.
+    pub fn candidates(&self) -> usize {
+        self.lateral_samples * self.speed_samples * if self.relative { 2 } else { 1 }
+    }
+
+    /// Checks the grid: at least 2 samples each way, at least 3 points, a positive horizon.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.horizon_s.is_finite() && self.horizon_s > 0.0) {
+            return Err(format!("horizon {} s must be positive", self.horizon_s));
+        }
+        if self.points < 3 || self.lateral_samples < 2 || self.speed_samples < 2 {
+            return Err(format!(
+                "grid {}x{} with {} points: need at least 2x2 and 3 points",
+                self.lateral_samples, self.speed_samples, self.points
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A vehicle's state in the Frenet frame of the reference line.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrenetState {
+    /// Arc length, m (may run past one lap; wrapped for lookups).
+    pub s: f64,
+    /// ds/dt, m/s.
+    pub s_dot: f64,
+    /// d²s/dt², m/s².
+    pub s_ddot: f64,
+    /// Lateral offset (positive left), m.
+    pub n: f64,
+    /// dn/dt, m/s.
+    pub n_dot: f64,
+    /// d²n/dt², m/s².
+    pub n_ddot: f64,
+}
+
+impl FrenetState {
+    /// Speed ignoring the reference line's curvature, m/s (used for predictions).
+    pub fn speed_on_straight(&self) -> f64 {
+        libm::hypot(self.s_dot, self.n_dot)
+    }
+}
+
+/// The five hard checks, in the order they are tested at each point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Check {
+    /// |κ| ≤ κ_max.
+    Curvature,
+    /// 0 < v ≤ v_max (and progress along the line).
+    Speed,
+    /// Inside the track by the vehicle's clearance.
+    TrackLimits,
+    /// ã_x ≤ engine limit.
+    Engine,
+    /// gg utilisation ≤ 1.
+    Acceleration,
+}
+
+impl Check {
+    /// Every check, in test order.
+    pub const ALL: [Check; 5] =
+        [Check::Curvature, Check::Speed, Check::TrackLimits, Check::Engine, Check::Acceleration];
+
+    /// Short name for displays and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Check::Curvature => "curvature",
+            Check::Speed => "speed",
+            Check::TrackLimits => "track_limits",
+            Check::Engine => "engine",
+            Check::Acceleration => "acceleration",
+        }
+    }
+}
+
+/// A candidate's first failed check and the index of the point where it failed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Failure {
+    /// Which check.
+    pub check: Check,
+    /// Trajectory point index.
+    pub point: usize,
+}
+
+/// Why the chosen trajectory is not a feasible candidate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fallback {
+    /// No candidate passed every check; the one that stayed feasible longest (then the
+    /// cheapest of those) was taken.
+    LeastViolating,
+}
+
+/// Every candidate of one plan, as a structure of arrays (candidate-major).
+#[derive(Clone, Debug, Default)]
+pub struct Candidates {
+    /// Number of candidates.
+    pub count: usize,
+    /// Points per candidate.
+    pub points: usize,
+    /// x of every point, m: `x[c * points + k]`.
+    pub x: Vec<f64>,
+    /// y of every point, m.
+    pub y: Vec<f64>,
+    /// First failed check per candidate (`None`: feasible).
+    pub failure: Vec<Option<Failure>>,
+    /// Unweighted integrated cost terms per candidate.
+    pub terms: Vec<TermCosts>,
+    /// Weighted total cost per candidate (infinite for infeasible ones).
+    pub total: Vec<f64>,
+    /// Longitudinal polynomial s(t) per candidate.
+    pub lon: Vec<Polynomial>,
+    /// Lateral polynomial n(t) per candidate.
+    pub lat: Vec<Polynomial>,
+}
+
+/// The result of one planning cycle.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    /// Index of the chosen candidate.
+    pub chosen: usize,
+    /// Set when no candidate was feasible.
+    pub fallback: Option<Fallback>,
+    /// All candidates.
+    pub candidates: Candidates,
+    /// The weights the plan was made with.
+    pub weights: WeightSet,
+}
+
+impl Plan {
+    /// The chosen trajectory's Frenet state at time `t` (s) after the plan's start.
+    pub fn state_at(&self, t: f64) -> FrenetState {
+        let c = self.chosen;
+        let [s, s_dot, s_ddot] = self.candidates.lon[c].eval(t);
+        let [n, n_dot, n_ddot] = self.candidates.lat[c].eval(t);
+        FrenetState { s, s_dot, s_ddot, n, n_dot, n_ddot }
+    }
+
+    /// Number of feasible candidates.
+    pub fn feasible(&self) -> usize {
+        self.candidates.failure.iter().filter(|f| f.is_none()).count()
+    }
+}
+
+/// Plans from `start` against `opponents` with `weights` (one full cycle).
+pub fn plan(
+    reference: &ReferenceLine,
+    vehicle: &Vehicle,
+    config: &PlannerConfig,
+    start: &FrenetState,
+    opponents: &[Prediction],
+    weights: &WeightSet,
+) -> Plan {
+    let times = config.times();
+    let ends = sampling::end_states(reference, vehicle, config, start);
+    let mut candidates = Candidates { points: times.len(), ..Candidates::default() };
+    candidates.x.reserve(config.candidates() * times.len());
+    candidates.y.reserve(config.candidates() * times.len());
+    let scales = CostScales::default();
+    for group in &ends {
+        evaluate::group(reference, vehicle, &times, group, opponents, &scales, &mut candidates);
+    }
+    candidates.count = candidates.lon.len();
+    for c in 0..candidates.count {
+        candidates.total[c] = if candidates.failure[c].is_none() {
+            candidates.terms[c].weighted(weights)
+        } else {
+            f64::INFINITY
+        };
+    }
+    let (chosen, fallback) = select(&candidates, weights);
+    Plan { chosen, fallback, candidates, weights: *weights }
+}
+
+/// The cheapest feasible candidate (lowest index on ties, for determinism), or the
+/// least-violating one when none is feasible.
+fn select(candidates: &Candidates, weights: &WeightSet) -> (usize, Option<Fallback>) {
+    let mut best: Option<usize> = None;
+    for c in 0..candidates.count {
+        if candidates.failure[c].is_none() && best.is_none_or(|b| candidates.total[c] < candidates.total[b]) {
+            best = Some(c);
+        }
+    }
+    if let Some(b) = best {
+        return (b, None);
+    }
+    let key = |c: usize| {
+        let point = candidates.failure[c].map_or(usize::MAX, |f| f.point);
+        (point, candidates.terms[c].weighted(weights))
+    };
+    let mut pick = 0;
+    for c in 1..candidates.count {
+        let (kp, kc) = (key(pick), key(c));
+        if kc.0 > kp.0 || (kc.0 == kp.0 && kc.1 < kp.1) {
+            pick = c;
+        }
+    }
+    (pick, Some(Fallback::LeastViolating))
+}

@@ -1,0 +1,99 @@
+//! Jerk-minimal polynomials in time with closed-form coefficients (Werling et al. 2010):
+//! quartic for the longitudinal motion (end position free), quintic for the lateral.
+
+/// A polynomial c0 + c1·t + … + c5·t⁵ (unused high coefficients are zero), t in s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Polynomial {
+    /// Coefficients, lowest order first.
+    pub c: [f64; 6],
+}
+
+impl Polynomial {
+    /// Quartic from position `x0`, velocity `v0`, acceleration `a0` to velocity `v1` and
+    /// acceleration `a1` after `t_end` s (the end position is free).
+    pub fn quartic(x0: f64, v0: f64, a0: f64, v1: f64, a1: f64, t_end: f64) -> Polynomial {
+        let t = t_end;
+        let dv = v1 - v0 - a0 * t;
+        let da = a1 - a0;
+        let c3 = (3.0 * dv - t * da) / (3.0 * t * t);
+        let c4 = (t * da - 2.0 * dv) / (4.0 * t * t * t);
+        Polynomial { c: [x0, v0, 0.5 * a0, c3, c4, 0.0] }
+    }
+
+    /// Quintic from (`x0`, `v0`, `a0`) to (`x1`, `v1`, `a1`) after `t_end` s.
+    pub fn quintic(x0: f64, v0: f64, a0: f64, x1: f64, v1: f64, a1: f64, t_end: f64) -> Polynomial {
+        let t = t_end;
+        let (t2, t3) = (t * t, t * t * t);
+        let h = x1 - x0 - v0 * t - 0.5 * a0 * t2;
+        let dv = v1 - v0 - a0 * t;
+        let da = a1 - a0;
+        let c3 = (20.0 * h - 8.0 * dv * t + da * t2) / (2.0 * t3);
+        let c4 = (-30.0 * h + 14.0 * dv * t - 2.0 * da * t2) / (2.0 * t3 * t);
+        let c5 = (12.0 * h - 6.0 * dv * t + da * t2) / (2.0 * t3 * t2);
+        Polynomial { c: [x0, v0, 0.5 * a0, c3, c4, c5] }
+    }
+
+    /// Value, first and second derivative at `t`.
+    pub fn eval(&self, t: f64) -> [f64; 3] {
+        let c = &self.c;
+        let x = c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))));
+        let v = c[1] + t * (2.0 * c[2] + t * (3.0 * c[3] + t * (4.0 * c[4] + t * 5.0 * c[5])));
+        let a = 2.0 * c[2] + t * (6.0 * c[3] + t * (12.0 * c[4] + t * 20.0 * c[5]));
+        [x, v, a]
+    }
+
+    /// Third derivative (jerk) at `t`.
+    pub fn jerk(&self, t: f64) -> f64 {
+        6.0 * self.c[3] + t * (24.0 * self.c[4] + t * 60.0 * self.c[5])
+    }
+
+    /// ∫₀ᵀ jerk² dt, exact.
+    pub fn jerk_squared_integral(&self, t_end: f64) -> f64 {
+        let (a, b, c) = (6.0 * self.c[3], 24.0 * self.c[4], 60.0 * self.c[5]);
+        let t = t_end;
+        a * a * t
+            + a * b * t * t
+            + (b * b + 2.0 * a * c) * t.powi(3) / 3.0
+            + b * c * t.powi(4) / 2.0
+            + c * c * t.powi(5) / 5.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    fn close(a: f64, b: f64, tol: f64) -> bool {
+        (a - b).abs() <= tol
+    }
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn quintic_rest_to_rest_golden_values() {
+        let p = Polynomial::quintic(0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0);
+        assert_eq!(p.c, [0.0, 0.0, 0.0, 10.0, -15.0, 6.0]);
+        assert!(close(p.jerk_squared_integral(1.0), 720.0, 1e-9));
+        let q = Polynomial::quintic(2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 4.0);
+        let expected = [2.0, 0.0, 0.0, -0.3125, 0.1171875, -0.01171875];
+        for (a, b) in q.c.iter().zip(expected) {
+            assert!(close(*a, b, 1e-12));
+        }
+        assert!(close(q.eval(2.0)[0], 1.0, 1e-12));
+        assert!(close(q.jerk_squared_integral(4.0), 2.8125, 1e-9));
+        let r = Polynomial::quintic(0.5, 1.0, 0.2, -2.0, 0.0, 0.0, 3.0);
+        for (a, b) in r.c.iter().zip([0.5, 1.0, 0.1, -1.692593, 0.792593, -0.102469]) {
+            assert!(close(*a, b, 1e-6), "{a} vs {b}");
+        }
+    }
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn quartic_golden_values_and_end_conditions() {
+        let p = Polynomial::quartic(0.0, 85.0, 0.0, 90.0, 0.0, 3.0);
+        assert!(close(p.c[3], 0.555556, 1e-6) && close(p.c[4], -0.092593, 1e-6));
+        let [s, v, a] = p.eval(3.0);
+        assert!(close(s, 262.5, 1e-9) && close(v, 90.0, 1e-12) && close(a, 0.0, 1e-12));
+        let q = Polynomial::quartic(0.0, 25.0 / 9.0, 0.0, 25.0 / 3.0, 0.0, 4.0);
+        assert!(close(q.eval(4.0)[0], 22.2222, 1e-4));
+        assert!(close(q.jerk_squared_integral(4.0), 5.787037, 1e-6));
+    }
+}

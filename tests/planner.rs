@@ -1,0 +1,169 @@
+//! The planner's conversion, checks, cost weights and behaviour; natively and in Node.
+
+use glam::DVec2;
+use overtake::geometry::Frenet;
+use overtake::planner::{
+    self, Check, FrenetState, PLANNING_STEP_S, PlannerConfig, Polynomial, Prediction, ReferenceLine, Station,
+    WeightSet, first_failed_check, kinematics,
+};
+use overtake::track::Track;
+use overtake::vehicle::Vehicle;
+use wasm_bindgen_test::wasm_bindgen_test;
+
+fn oval() -> (Track, Vehicle, ReferenceLine) {
+    let track = Track::parse("tracks/oval.json", include_str!("../tracks/oval.json")).unwrap();
+    let vehicle = Vehicle::ego_preset();
+    let reference = ReferenceLine::for_track(&track, &vehicle).unwrap();
+    (track, vehicle, reference)
+}
+
+/// Arc length of the middle of the oval's back straight on the reference line, m.
+fn straight_s(reference: &ReferenceLine) -> f64 {
+    // The oval's back straight runs from x = 400 to x = 0 at y = 240; find its middle.
+    reference.line().project(DVec2::new(200.0, 240.0), None).s
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn cartesian_conversion_matches_finite_differences() {
+    let (_, vehicle, reference) = oval();
+    // A lane change in a curve: s from the turn's entry, n from 0 to 3 m.
+    let s0 = reference.line().project(DVec2::new(460.0, 60.0), None).s;
+    let lon = Polynomial::quartic(s0, 40.0, 1.0, 44.0, 0.0, 3.0);
+    let lat = Polynomial::quintic(0.0, 0.0, 0.0, 3.0, 0.0, 0.0, 3.0);
+    let pos = |t: f64| {
+        let (s, n) = (lon.eval(t)[0], lat.eval(t)[0]);
+        reference.line().to_cartesian(Frenet { s, n })
+    };
+    let h = 1e-3;
+    for t in [0.4, 1.1, 1.7, 2.5] {
+        let station = Station::new(&reference, &lon, t);
+        let point = kinematics(&station, lat.eval(t), &vehicle).unwrap();
+        assert!(point.pos.distance(pos(t)) < 1e-9);
+        let vel = (pos(t + h) - pos(t - h)) / (2.0 * h);
+        let acc = (pos(t + h) - 2.0 * pos(t) + pos(t - h)) / (h * h);
+        let speed = vel.length();
+        let tangent = vel / speed;
+        assert!((point.v - speed).abs() < 1e-5, "v {} vs {speed}", point.v);
+        assert!((point.ax - acc.dot(tangent)).abs() < 1e-3, "ax {} vs {}", point.ax, acc.dot(tangent));
+        assert!(
+            (point.ay - tangent.perp_dot(acc)).abs() < 1e-3,
+            "ay {} vs {}",
+            point.ay,
+            tangent.perp_dot(acc)
+        );
+        let kappa = tangent.perp_dot(acc) / (speed * speed);
+        assert!((point.kappa - kappa).abs() < 1e-6, "kappa {} vs {kappa}", point.kappa);
+        // Heading relative to the reference line.
+        let line_tangent = reference.line().at(lon.eval(t)[0]).tangent;
+        let chi = line_tangent.perp_dot(tangent).atan2(line_tangent.dot(tangent));
+        assert!((point.chi[0] - chi.sin()).abs() < 1e-6);
+    }
+}
+
+/// The first failed check of a single point, for a straight-line state on the oval.
+fn check_of(vehicle: &Vehicle, reference: &ReferenceLine, lon: [f64; 3], lat: [f64; 3]) -> Option<Check> {
+    let s = straight_s(reference);
+    let p = Polynomial { c: [s, lon[1], 0.5 * lon[2], 0.0, 0.0, 0.0] };
+    let station = Station::new(reference, &p, 0.0);
+    let point = kinematics(&station, lat, vehicle).unwrap();
+    first_failed_check(&point, lat[0], &station, vehicle, 0.0)
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn each_check_rejects_a_constructed_violation() {
+    let (_, vehicle, reference) = oval();
+    let ok = check_of(&vehicle, &reference, [0.0, 40.0, 0.0], [0.0, 0.0, 0.0]);
+    assert_eq!(ok, None);
+    // Curvature: a sharp lateral swerve at low speed, 5 m/s² sideways at 5 m/s is κ = 0.2 > 0.15.
+    assert_eq!(check_of(&vehicle, &reference, [0.0, 5.0, 0.0], [0.0, 0.0, 5.0]), Some(Check::Curvature));
+    // Speed above v_max = 90 m/s.
+    assert_eq!(check_of(&vehicle, &reference, [0.0, 91.0, 0.0], [0.0, 0.0, 0.0]), Some(Check::Speed));
+    // Track limits: 1 m from the left edge, inside the car's 1.165 m clearance.
+    let room = reference.road(straight_s(&reference)).w_left;
+    assert_eq!(check_of(&vehicle, &reference, [0.0, 40.0, 0.0], [room - 1.3, 0.0, 0.0]), None);
+    assert_eq!(
+        check_of(&vehicle, &reference, [0.0, 40.0, 0.0], [room - 1.0, 0.0, 0.0]),
+        Some(Check::TrackLimits)
+    );
+    // Engine: 9 m/s² forward at 80 m/s, where the engine gives 5.95 minus drag (tyres allow more).
+    assert_eq!(check_of(&vehicle, &reference, [0.0, 80.0, 9.0], [0.0, 0.0, 0.0]), Some(Check::Engine));
+    // gg: 20 m/s² sideways at 50 m/s (κ = 0.008, within κ_max), beyond the ~16.5 m/s² limit there.
+    assert_eq!(check_of(&vehicle, &reference, [0.0, 50.0, 0.0], [0.0, 0.0, 20.0]), Some(Check::Acceleration));
+}
+
+fn ego_and_opponent(
+    reference: &ReferenceLine,
+    gap: f64,
+    n0: f64,
+) -> (FrenetState, Prediction, PlannerConfig) {
+    let s = straight_s(reference) - 150.0;
+    let config = PlannerConfig::default();
+    let ego = FrenetState { s, s_dot: 45.0, n: n0, ..FrenetState::default() };
+    let opp = FrenetState { s: s + gap, s_dot: 35.0, ..FrenetState::default() };
+    (ego, Prediction::constant_speed(&opp, &config.times(), 4.9, 1.93), config)
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn raising_a_weight_lowers_its_term_on_the_chosen_trajectory() {
+    let (_, vehicle, reference) = oval();
+    // Off the raceline and closing on a slower car: every term is at stake.
+    let (ego, opp, config) = ego_and_opponent(&reference, 25.0, 2.0);
+    let base = WeightSet { raceline: 1.0, velocity: 1.0, acceleration: 1.0, proximity: 1.0, collision: 1.0 };
+    let chosen_terms = |w: &WeightSet| {
+        let plan = planner::plan(&reference, &vehicle, &config, &ego, std::slice::from_ref(&opp), w);
+        plan.candidates.terms[plan.chosen].as_array()
+    };
+    let before = chosen_terms(&base);
+    for i in 0..5 {
+        let mut w = base.as_array();
+        w[i] *= 1000.0;
+        let after = chosen_terms(&WeightSet::from_array(w).unwrap());
+        assert!(after[i] <= before[i] + 1e-12, "term {i}: {} -> {}", before[i], after[i]);
+        if before[i] > 1e-4 {
+            assert!(after[i] < before[i], "term {i} did not fall: {} -> {}", before[i], after[i]);
+        }
+    }
+}
+
+/// Ego behind a slower non-reactive opponent on the oval's straight: the closest the two get
+/// (centre distance in the Frenet frame, m) and whether a chosen plan ever predicted overlap.
+fn close_approach(weights: &WeightSet) -> (f64, bool) {
+    let (_, vehicle, reference) = oval();
+    let (mut ego, _, config) = ego_and_opponent(&reference, 40.0, 0.0);
+    let mut opp = FrenetState { s: ego.s + 40.0, s_dot: 35.0, ..FrenetState::default() };
+    let (mut closest, mut overlap) = (f64::INFINITY, false);
+    for _ in 0..30 {
+        let prediction = Prediction::constant_speed(&opp, &config.times(), vehicle.length_m, vehicle.width_m);
+        let plan =
+            planner::plan(&reference, &vehicle, &config, &ego, std::slice::from_ref(&prediction), weights);
+        overlap |= plan.candidates.terms[plan.chosen].collision > 0.0;
+        for k in 0..=7 {
+            let t = PLANNING_STEP_S * k as f64 / 7.0;
+            let e = plan.state_at(t);
+            let (ds, dn) = (opp.s + opp.s_dot * t - e.s, opp.n - e.n);
+            closest = closest.min(libm::hypot(ds, dn));
+        }
+        ego = plan.state_at(PLANNING_STEP_S);
+        opp.s += opp.s_dot * PLANNING_STEP_S;
+    }
+    (closest, overlap)
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn nominal_racing_keeps_its_distance_and_close_driving_passes_closer() {
+    let (nr_closest, nr_overlap) = close_approach(&WeightSet::NR);
+    let (cd_closest, _) = close_approach(&WeightSet::CD);
+    assert!(!nr_overlap, "NR chose a trajectory with predicted overlap");
+    assert!(cd_closest < nr_closest, "CD closest {cd_closest} m, NR closest {nr_closest} m");
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_relative_set_doubles_the_grid() {
+    let (_, vehicle, reference) = oval();
+    let (ego, _, _) = ego_and_opponent(&reference, 40.0, 0.0);
+    let config = PlannerConfig { relative: true, ..PlannerConfig::default() };
+    let plan = planner::plan(&reference, &vehicle, &config, &ego, &[], &WeightSet::NR);
+    assert_eq!(plan.candidates.count, 1200);
+    assert_eq!(plan.candidates.x.len(), 1200 * 30);
+    assert!(plan.fallback.is_none() && plan.feasible() > 100);
+}
