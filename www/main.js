@@ -1,6 +1,7 @@
 // Page shell: loads the wasm module, wires the controls to the Sandbox and exposes test hooks.
 // All text from files or errors goes through textContent, never innerHTML.
 import init, { Sandbox } from './pkg/overtake.js';
+import { setupClock, setupPlannerControls } from './planner_controls.js';
 
 const $ = (id) => document.getElementById(id);
 const errorBox = $('error');
@@ -27,7 +28,11 @@ async function start() {
   const sandbox = new Sandbox($('view'));
   let currentFile = null;
 
-  const render = () => sandbox.render();
+  let fraction = 0;
+  const render = (f = fraction) => {
+    fraction = f;
+    sandbox.render(f);
+  };
   const updateInfo = () => {
     const lap = sandbox.racelineLapTime();
     const problem = sandbox.racelineProblem();
@@ -46,7 +51,7 @@ async function start() {
     }
     clearError();
     updateInfo();
-    render();
+    render(0);
     return true;
   };
 
@@ -105,6 +110,16 @@ async function start() {
     if (file) await loadFile(file);
   });
 
+  const controls = setupPlannerControls(sandbox, render, $);
+  const showStatus = () => {
+    const [time, steps, , , v, count, feasible, fallback] = sandbox.carStatus();
+    if (steps === undefined) return;
+    $('status').textContent =
+      `t ${time.toFixed(2)} s · ${(v * 3.6).toFixed(0)} km/h · ${feasible}/${count} feasible` +
+      (fallback ? ' · FALLBACK' : '');
+  };
+  const clock = setupClock(sandbox, render, $, showStatus);
+
   const index = JSON.parse(await fetchText('tracks/index.json'));
   for (const entry of index.tracks) {
     const option = document.createElement('option');
@@ -129,6 +144,22 @@ async function start() {
     selectTrack,
     loadTrackText,
     setShowRaceline,
+    setFollow: (on) => {
+      $('follow').checked = on;
+      sandbox.setFollow(on);
+      render();
+    },
+    pause: () => clock.setPlaying(false),
+    play: () => clock.setPlaying(true),
+    stepOnce: () => clock.stepOnce(),
+    status: () => Array.from(sandbox.carStatus()),
+    chosenTrajectory: () => Array.from(sandbox.chosenTrajectory()),
+    chosenCandidate: () => sandbox.chosenCandidate(),
+    candidateInfo: (i) => Array.from(sandbox.candidateInfo(i)),
+    candidatePointPx: (i, k) => Array.from(sandbox.candidatePointPx(i, k)),
+    setMode: (name) => controls.setMode(name),
+    setWeights: (values) => controls.setWeights(values),
+    weights: () => Array.from(sandbox.weights()),
   };
   $('loading').hidden = true;
   window.__ready = true;

@@ -153,8 +153,8 @@ pub struct Failure {
 /// Why the chosen trajectory is not a feasible candidate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Fallback {
-    /// No candidate passed every check; the one that stayed feasible longest (then the
-    /// cheapest of those) was taken.
+    /// No candidate passed every check; the least-violating one was taken: preferring those
+    /// that stay on the track, then the one feasible longest, then the cheapest.
     LeastViolating,
 }
 
@@ -251,14 +251,17 @@ fn select(candidates: &Candidates, weights: &WeightSet) -> (usize, Option<Fallba
     if let Some(b) = best {
         return (b, None);
     }
+    // Leaving the track is worse than exceeding a dynamic limit for a moment (a tracked plan can
+    // recover from the latter), so candidates that stay on the track rank first; then the one
+    // feasible for longest; then the cheapest.
     let key = |c: usize| {
-        let point = candidates.failure[c].map_or(usize::MAX, |f| f.point);
-        (point, candidates.terms[c].weighted(weights))
+        let failure = candidates.failure[c];
+        let on_track = failure.is_none_or(|f| f.check != Check::TrackLimits);
+        (on_track, failure.map_or(usize::MAX, |f| f.point), -candidates.terms[c].weighted(weights))
     };
     let mut pick = 0;
     for c in 1..candidates.count {
-        let (kp, kc) = (key(pick), key(c));
-        if kc.0 > kp.0 || (kc.0 == kp.0 && kc.1 < kp.1) {
+        if key(c) > key(pick) {
             pick = c;
         }
     }

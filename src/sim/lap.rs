@@ -1,7 +1,8 @@
 //! One car, one lap from s = 0: every 0.35 s it plans from the state its previous plan reached
 //! (perfect tracking makes the car sit exactly on it) and advances along the chosen trajectory.
 
-use crate::planner::{self, FrenetState, PLANNING_STEP_S, Plan, PlannerConfig, ReferenceLine, WeightSet};
+use super::SoloCar;
+use crate::planner::{PLANNING_STEP_S, Plan, PlannerConfig, ReferenceLine, WeightSet};
 use crate::vehicle::Vehicle;
 
 /// Sub-steps at which the footprint is checked against the track edges, s.
@@ -33,19 +34,17 @@ pub fn drive_lap(
     weights: &WeightSet,
 ) -> LapResult {
     let length = reference.length();
-    let mut state = FrenetState { s_dot: reference.road(0.0).v_ref, ..FrenetState::default() };
+    let mut car = SoloCar::new(reference.clone(), vehicle.clone(), *config, *weights, 0.0);
     let (mut fallback_steps, mut off_track_steps) = (0, 0);
     for step in 1..=MAX_STEPS {
-        let plan = planner::plan(reference, vehicle, config, &state, &[], weights);
-        fallback_steps += usize::from(plan.fallback.is_some());
-        off_track_steps += usize::from(leaves_track(reference, vehicle, &plan));
-        let next = plan.state_at(PLANNING_STEP_S);
-        if next.s >= length {
-            let t = crossing_time(&plan, length);
+        fallback_steps += usize::from(car.plan.fallback.is_some());
+        off_track_steps += usize::from(leaves_track(reference, vehicle, &car.plan));
+        if car.plan.state_at(PLANNING_STEP_S).s >= length {
+            let t = crossing_time(&car.plan, length);
             let lap_time_s = (step - 1) as f64 * PLANNING_STEP_S + t;
             return LapResult { lap_time_s, steps: step, fallback_steps, off_track_steps, finished: true };
         }
-        state = next;
+        car.advance();
     }
     LapResult { lap_time_s: f64::NAN, steps: MAX_STEPS, fallback_steps, off_track_steps, finished: false }
 }

@@ -4,12 +4,16 @@
 //! [`render`]. Errors come back to JavaScript as `Error` objects whose message names the
 //! file, line and column; a failed load leaves the current track untouched.
 
+mod driving;
 mod render;
+mod render_plan;
 
 use glam::DVec2;
 use wasm_bindgen::prelude::*;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
+use crate::planner::{PlannerConfig, ReferenceLine, WeightSet};
+use crate::sim::SoloCar;
 use crate::track::speed_profile::{self, SpeedProfile};
 use crate::track::{Track, reference};
 use crate::vehicle::Vehicle;
@@ -18,6 +22,8 @@ pub use render::Theme;
 
 /// Free canvas border around the drawn track, CSS pixels.
 const MARGIN_CSS_PX: f64 = 16.0;
+/// Half the span shown around the car when the camera follows it, m.
+const FOLLOW_HALF_SPAN_M: f64 = 130.0;
 /// Spacing of the speed-profile samples drawn along the raceline, m.
 const PROFILE_STEP_M: f64 = 2.0;
 
@@ -33,6 +39,8 @@ pub struct RacelineView {
 struct Loaded {
     track: Track,
     raceline: Result<RacelineView, String>,
+    /// The ego driving alone on the raceline's reference line (none without a raceline).
+    car: Option<SoloCar>,
 }
 
 /// The sandbox behind one canvas: the loaded track and how it is drawn.
@@ -45,6 +53,12 @@ pub struct Sandbox {
     device_pixel_ratio: f64,
     theme: Theme,
     show_raceline: bool,
+    /// Show infeasible candidates (grey) as well as the feasible ones.
+    show_infeasible: bool,
+    /// Camera follows the car (else the whole track is shown).
+    follow: bool,
+    /// Weights the car plans with (kept across track changes).
+    weights: WeightSet,
 }
 
 #[wasm_bindgen]
@@ -66,6 +80,9 @@ impl Sandbox {
             device_pixel_ratio: 1.0,
             theme: Theme::Light,
             show_raceline: true,
+            show_infeasible: false,
+            follow: true,
+            weights: WeightSet::NR,
         })
     }
 
@@ -74,8 +91,15 @@ impl Sandbox {
     #[wasm_bindgen(js_name = loadTrack)]
     pub fn load_track(&mut self, file: &str, text: &str) -> Result<(), JsError> {
         let track = Track::parse(file, text).map_err(|e| JsError::new(&e.to_string()))?;
-        let raceline = raceline_view(&track, &self.vehicle);
-        self.loaded = Some(Loaded { track, raceline });
+        let offsets =
+            reference::raceline_offsets(&track, &self.vehicle).map(|(o, _)| o).map_err(|e| e.to_string());
+        let raceline =
+            offsets.as_ref().map(|o| raceline_view(&track, &self.vehicle, o)).map_err(Clone::clone);
+        let car = offsets.ok().map(|o| {
+            let line = ReferenceLine::along(reference::raceline_loop(&track, &o), &track, &self.vehicle);
+            SoloCar::new(line, self.vehicle.clone(), PlannerConfig::default(), self.weights, 0.0)
+        });
+        self.loaded = Some(Loaded { track, raceline, car });
         Ok(())
     }
 
@@ -128,8 +152,9 @@ impl Sandbox {
         self.show_raceline = show;
     }
 
-    /// Draws the current track (or only the background before the first load).
-    pub fn render(&self) {
+    /// Draws the current track, the car `fraction` (0..1) of the way through its current
+    /// step, and its candidate fan (or only the background before the first load).
+    pub fn render(&self, fraction: f64) {
         render::clear(&self.ctx, self.size_px(), self.theme);
         if let (Some(track), Some(view)) = (self.track(), self.view()) {
             render::track(&self.ctx, track, &view, self.device_pixel_ratio, self.theme);
@@ -142,6 +167,10 @@ impl Sandbox {
                     self.device_pixel_ratio,
                     self.theme,
                 );
+            }
+            if let Some(car) = self.car() {
+                render_plan::fan(&self.ctx, &car.plan, &view, self.device_pixel_ratio, self.show_infeasible);
+                render_plan::car(&self.ctx, car, fraction.clamp(0.0, 1.0), &view, self.device_pixel_ratio);
             }
         }
     }
@@ -192,18 +221,35 @@ impl Sandbox {
         DVec2::new(f64::from(self.canvas.width()), f64::from(self.canvas.height()))
     }
 
+    fn car(&self) -> Option<&SoloCar> {
+        self.loaded.as_ref().and_then(|l| l.car.as_ref())
+    }
+
+    fn car_mut(&mut self) -> Option<&mut SoloCar> {
+        self.loaded.as_mut().and_then(|l| l.car.as_mut())
+    }
+
     fn view(&self) -> Option<ViewTransform> {
         let track = self.track()?;
-        Some(ViewTransform::fit(track.bounds(), self.size_px(), MARGIN_CSS_PX * self.device_pixel_ratio))
+        let margin = MARGIN_CSS_PX * self.device_pixel_ratio;
+        if self.follow
+            && let Some(car) = self.car()
+        {
+            let centre =
+                car.reference.line().to_cartesian(crate::geometry::Frenet { s: car.state.s, n: car.state.n });
+            let half = DVec2::splat(FOLLOW_HALF_SPAN_M);
+            let around = crate::geometry::Bounds { min: centre - half, max: centre + half };
+            return Some(ViewTransform::fit(around, self.size_px(), margin));
+        }
+        Some(ViewTransform::fit(track.bounds(), self.size_px(), margin))
     }
 }
 
-/// The raceline (cached in the file or optimised now) with the vehicle's speed profile on it.
-fn raceline_view(track: &Track, vehicle: &Vehicle) -> Result<RacelineView, String> {
-    let (offsets, _) = reference::raceline_offsets(track, vehicle).map_err(|e| e.to_string())?;
-    let path = reference::raceline_loop(track, &offsets);
+/// The raceline through `offsets` with the vehicle's speed profile on it.
+fn raceline_view(track: &Track, vehicle: &Vehicle, offsets: &[f64]) -> RacelineView {
+    let path = reference::raceline_loop(track, offsets);
     let samples = speed_profile::samples_along(&path, track, PROFILE_STEP_M);
     let profile = speed_profile::compute(&samples, vehicle);
     let points = samples.iter().map(|p| path.position(p.s)).collect();
-    Ok(RacelineView { points, profile })
+    RacelineView { points, profile }
 }

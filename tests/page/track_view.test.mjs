@@ -20,9 +20,18 @@ after(async () => {
   server?.stop();
 });
 
+/** Stops the race and shows the whole track, so the drawing holds still for pixel reads. */
+async function still(page) {
+  await page.evaluate(() => {
+    window.overtake.pause();
+    window.overtake.setFollow(false);
+  });
+}
+
 /** Fraction of edge probe points whose pixel has the edge colour (raceline hidden, as it
  * runs within a pixel of the edges at the apexes). */
 async function edgeHits(page) {
+  await still(page);
   await page.evaluate(() => window.overtake.setShowRaceline(false));
   const points = await page.evaluate((n) => window.overtake.edgeProbePoints(n), PROBES);
   assert.equal(points.length, 4 * PROBES);
@@ -128,6 +137,7 @@ test('the raceline is drawn coloured by its speed, with a legend', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   const withoutRaceline = await edgeHits(page);
   await page.click('#show-raceline');
+  await page.evaluate(() => window.overtake.setShowInfeasible?.(false));
   assert.equal(await page.isChecked('#show-raceline'), true);
   const probe = await page.evaluate(() => window.overtake.racelineProbe(80));
   assert.equal(probe.length, 5 * 80);

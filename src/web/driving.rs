@@ -1,0 +1,162 @@
+//! The page's live planner: stepping the car, changing its weights (re-planning the current
+//! step), and reading candidates for the hover breakdown.
+
+use glam::DVec2;
+use wasm_bindgen::prelude::*;
+
+use super::Sandbox;
+use crate::planner::{Check, WeightSet};
+
+/// How close (CSS px) the pointer must be to a candidate's drawn points to pick it.
+const PICK_RADIUS_CSS_PX: f64 = 8.0;
+
+#[wasm_bindgen]
+impl Sandbox {
+    /// Advances the car one planning step (0.35 s) and plans the next.
+    pub fn step(&mut self) {
+        if let Some(car) = self.car_mut() {
+            car.advance();
+        }
+    }
+
+    /// Uses the preset `name` (nr, ag or cd) and re-plans the current step.
+    #[wasm_bindgen(js_name = setMode)]
+    pub fn set_mode(&mut self, name: &str) -> Result<(), JsError> {
+        let weights = WeightSet::preset(name)
+            .ok_or_else(|| JsError::new(&format!("mode `{name}` must be nr, ag or cd")))?;
+        self.apply_weights(weights);
+        Ok(())
+    }
+
+    /// Uses the five weights `[w_rl, w_v, w_a, w_pr, w_c]` and re-plans the current step; the
+    /// error names the weight at fault and nothing changes.
+    #[wasm_bindgen(js_name = setWeights)]
+    pub fn set_weights(&mut self, weights: Vec<f64>) -> Result<(), JsError> {
+        let array: [f64; 5] = weights
+            .try_into()
+            .map_err(|w: Vec<f64>| JsError::new(&format!("weights: expected 5 values, got {}", w.len())))?;
+        let set = WeightSet::from_array(array).map_err(|e| JsError::new(&e))?;
+        self.apply_weights(set);
+        Ok(())
+    }
+
+    /// The weights in use, `[w_rl, w_v, w_a, w_pr, w_c]`.
+    pub fn weights(&self) -> Vec<f64> {
+        self.weights.as_array().to_vec()
+    }
+
+    /// Shows infeasible candidates in grey (else hides them).
+    #[wasm_bindgen(js_name = setShowInfeasible)]
+    pub fn set_show_infeasible(&mut self, show: bool) {
+        self.show_infeasible = show;
+    }
+
+    /// Camera follows the car (`true`) or shows the whole track.
+    #[wasm_bindgen(js_name = setFollow)]
+    pub fn set_follow(&mut self, follow: bool) {
+        self.follow = follow;
+    }
+
+    /// `[time_s, steps, s_m, n_m, v_mps, candidates, feasible, fallback (0/1)]` of the car now.
+    #[wasm_bindgen(js_name = carStatus)]
+    pub fn car_status(&self) -> Vec<f64> {
+        let Some(car) = self.car() else { return Vec::new() };
+        vec![
+            car.time_s(),
+            car.steps as f64,
+            car.state.s,
+            car.state.n,
+            car.state.speed_on_straight(),
+            car.plan.candidates.count as f64,
+            car.plan.feasible() as f64,
+            f64::from(u8::from(car.plan.fallback.is_some())),
+        ]
+    }
+
+    /// Index of the chosen candidate (−1 without a car).
+    #[wasm_bindgen(js_name = chosenCandidate)]
+    pub fn chosen_candidate(&self) -> i32 {
+        self.car().map_or(-1, |c| c.plan.chosen as i32)
+    }
+
+    /// The chosen trajectory's points `[x0, y0, x1, y1, ...]`, m.
+    #[wasm_bindgen(js_name = chosenTrajectory)]
+    pub fn chosen_trajectory(&self) -> Vec<f64> {
+        let Some(car) = self.car() else { return Vec::new() };
+        let c = &car.plan.candidates;
+        let range = car.plan.chosen * c.points..(car.plan.chosen + 1) * c.points;
+        range.flat_map(|i| [c.x[i], c.y[i]]).collect()
+    }
+
+    /// The drawn candidate under the CSS-pixel point (`x`, `y`), within 8 px, or −1: the chosen
+    /// trajectory when it is in reach (it is drawn on top), else the nearest.
+    #[wasm_bindgen(js_name = candidateAt)]
+    pub fn candidate_at(&self, x: f64, y: f64) -> i32 {
+        let (Some(car), Some(view)) = (self.car(), self.view()) else { return -1 };
+        let target = DVec2::new(x, y) * self.device_pixel_ratio;
+        let reach2 = (PICK_RADIUS_CSS_PX * self.device_pixel_ratio).powi(2);
+        let c = &car.plan.candidates;
+        let distance2 = |i: usize| {
+            (0..c.points)
+                .map(|k| {
+                    view.to_px(DVec2::new(c.x[i * c.points + k], c.y[i * c.points + k]))
+                        .distance_squared(target)
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        if distance2(car.plan.chosen) <= reach2 {
+            return car.plan.chosen as i32;
+        }
+        let mut best = (reach2, -1);
+        for i in (0..c.count).filter(|&i| c.failure[i].is_none() || self.show_infeasible) {
+            let d = distance2(i);
+            if d < best.0 {
+                best = (d, i as i32);
+            }
+        }
+        best.1
+    }
+
+    /// Candidate `index`: `[w·c_rl, w·c_v, w·c_a, w·c_pr, w·c_c, total, feasible (0/1),
+    /// failed check (0-4, −1 none), failed point]`; empty for an unknown index.
+    #[wasm_bindgen(js_name = candidateInfo)]
+    pub fn candidate_info(&self, index: usize) -> Vec<f64> {
+        let Some(car) = self.car() else { return Vec::new() };
+        let c = &car.plan.candidates;
+        if index >= c.count {
+            return Vec::new();
+        }
+        let w = car.plan.weights.as_array();
+        let mut out: Vec<f64> = c.terms[index].as_array().iter().zip(w).map(|(t, w)| t * w).collect();
+        let (check, point) = match c.failure[index] {
+            Some(f) => {
+                (Check::ALL.iter().position(|x| *x == f.check).map_or(-1.0, |p| p as f64), f.point as f64)
+            }
+            None => (-1.0, -1.0),
+        };
+        out.extend([c.total[index], f64::from(u8::from(c.failure[index].is_none())), check, point]);
+        out
+    }
+
+    /// Device-pixel position `[x, y]` of point `point` of candidate `index` as drawn.
+    #[wasm_bindgen(js_name = candidatePointPx)]
+    pub fn candidate_point_px(&self, index: usize, point: usize) -> Vec<f64> {
+        let (Some(car), Some(view)) = (self.car(), self.view()) else { return Vec::new() };
+        let c = &car.plan.candidates;
+        if index >= c.count || point >= c.points {
+            return Vec::new();
+        }
+        let p = view.to_px(DVec2::new(c.x[index * c.points + point], c.y[index * c.points + point]));
+        vec![p.x, p.y]
+    }
+}
+
+impl Sandbox {
+    fn apply_weights(&mut self, weights: WeightSet) {
+        self.weights = weights;
+        if let Some(car) = self.car_mut() {
+            car.weights = weights;
+            car.replan();
+        }
+    }
+}

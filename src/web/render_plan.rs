@@ -1,0 +1,91 @@
+//! Drawing a plan: the candidate fan coloured by cost, the chosen trajectory, and the car.
+
+use glam::DVec2;
+use web_sys::CanvasRenderingContext2d;
+
+use crate::geometry::Frenet;
+use crate::planner::{PLANNING_STEP_S, Plan};
+use crate::sim::SoloCar;
+use crate::view::ViewTransform;
+
+/// Colour of a feasible candidate by its cost rank `t` in [0, 1]: green (cheapest) → red.
+fn cost_colour(t: f64) -> String {
+    let t = t.clamp(0.0, 1.0);
+    let (r, g) = if t < 0.5 { (510.0 * t, 200.0) } else { (255.0, 200.0 * (2.0 - 2.0 * t)) };
+    format!("rgba({:.0},{:.0},40,0.55)", r, g)
+}
+
+fn stroke_candidate(ctx: &CanvasRenderingContext2d, plan: &Plan, index: usize, view: &ViewTransform) {
+    let c = &plan.candidates;
+    ctx.begin_path();
+    for k in 0..c.points {
+        let p = view.to_px(DVec2::new(c.x[index * c.points + k], c.y[index * c.points + k]));
+        if k == 0 {
+            ctx.move_to(p.x, p.y);
+        } else {
+            ctx.line_to(p.x, p.y);
+        }
+    }
+    ctx.stroke();
+}
+
+/// Draws every feasible candidate coloured by its cost rank (and the infeasible ones in grey
+/// when `show_infeasible`), then the chosen trajectory on top.
+pub fn fan(
+    ctx: &CanvasRenderingContext2d,
+    plan: &Plan,
+    view: &ViewTransform,
+    dpr: f64,
+    show_infeasible: bool,
+) {
+    let c = &plan.candidates;
+    if show_infeasible {
+        ctx.set_stroke_style_str("rgba(128,128,128,0.35)");
+        ctx.set_line_width(dpr);
+        for i in (0..c.count).filter(|&i| c.failure[i].is_some()) {
+            stroke_candidate(ctx, plan, i, view);
+        }
+    }
+    let mut feasible: Vec<usize> = (0..c.count).filter(|&i| c.failure[i].is_none()).collect();
+    // Rank, not raw cost: totals span many orders of magnitude between weight sets. The most
+    // expensive are drawn first so the cheap (green) ones stay visible on top.
+    feasible.sort_by(|&a, &b| c.total[b].total_cmp(&c.total[a]).then(a.cmp(&b)));
+    let last = feasible.len().saturating_sub(1).max(1) as f64;
+    ctx.set_line_width(1.2 * dpr);
+    for (rank, &i) in feasible.iter().enumerate() {
+        ctx.set_stroke_style_str(&cost_colour(1.0 - rank as f64 / last));
+        stroke_candidate(ctx, plan, i, view);
+    }
+    ctx.set_stroke_style_str(if plan.fallback.is_some() { "#c026d3" } else { "#1d4ed8" });
+    ctx.set_line_width(3.5 * dpr);
+    stroke_candidate(ctx, plan, plan.chosen, view);
+}
+
+/// Draws the car as an oriented rectangle `fraction` of the way through its current step.
+pub fn car(ctx: &CanvasRenderingContext2d, car: &SoloCar, fraction: f64, view: &ViewTransform, dpr: f64) {
+    let line = car.reference.line();
+    let at = |t: f64| {
+        let st = car.plan.state_at(t);
+        line.to_cartesian(Frenet { s: st.s, n: st.n })
+    };
+    let t = fraction * PLANNING_STEP_S;
+    let (p, ahead) = (at(t), at(t + 0.05));
+    let dir = (ahead - p).normalize_or(DVec2::X);
+    let (half_l, half_w) = (0.5 * car.vehicle.length_m, 0.5 * car.vehicle.width_m);
+    let corners = [(half_l, half_w), (half_l, -half_w), (-half_l, -half_w), (-half_l, half_w)];
+    ctx.begin_path();
+    for (k, (a, b)) in corners.iter().enumerate() {
+        let q = view.to_px(p + dir * *a + dir.perp() * *b);
+        if k == 0 {
+            ctx.move_to(q.x, q.y);
+        } else {
+            ctx.line_to(q.x, q.y);
+        }
+    }
+    ctx.close_path();
+    ctx.set_fill_style_str("#0f766e");
+    ctx.fill();
+    ctx.set_stroke_style_str("#ffffff");
+    ctx.set_line_width(dpr);
+    ctx.stroke();
+}
