@@ -167,3 +167,24 @@ fn the_relative_set_doubles_the_grid() {
     assert_eq!(plan.candidates.x.len(), 1200 * 30);
     assert!(plan.fallback.is_none() && plan.feasible() > 100);
 }
+
+#[wasm_bindgen_test(unsupported = test)]
+fn predictions_follow_constant_speed_or_the_opponents_own_plan() {
+    let (_, vehicle, reference) = oval();
+    let config = PlannerConfig::default();
+    let times = config.times();
+    let opp = FrenetState { s: 100.0, s_dot: 30.0, n: 1.5, ..FrenetState::default() };
+    let constant = Prediction::constant_speed(&opp, &times, 4.9, 1.93);
+    assert_eq!(constant.s[29], 100.0 + 30.0 * 3.0);
+    assert!(constant.n.iter().all(|&n| n == 1.5));
+    // The opponent plans for itself; predicting with its plan gives its own states.
+    let plan = planner::plan(&reference, &vehicle, &config, &opp, &[], &WeightSet::NR);
+    let states: Vec<FrenetState> = times.iter().map(|&t| plan.state_at(t)).collect();
+    let own = Prediction::from_states(&states, 4.9, 1.93);
+    assert_eq!(own.s.len(), 30);
+    assert_eq!(own.n[0], 1.5);
+    assert!((own.n[29] - plan.state_at(3.0).n).abs() < 1e-12);
+    // NR returns towards the raceline (n = 0), so the planned prediction differs from the
+    // constant-offset one.
+    assert!(own.n[29].abs() < 1.5);
+}

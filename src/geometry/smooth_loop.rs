@@ -26,8 +26,6 @@ pub struct LinePoint {
     pub pos: DVec2,
     /// Unit tangent in the driving direction.
     pub tangent: DVec2,
-    /// Heading of the tangent, rad, in `(-π, π]`.
-    pub heading: f64,
     /// Signed curvature, 1/m (positive turning left).
     pub kappa: f64,
     /// Derivative of curvature along s, 1/m².
@@ -35,6 +33,11 @@ pub struct LinePoint {
 }
 
 impl LinePoint {
+    /// Heading of the tangent, rad, in `(-π, π]`.
+    pub fn heading(&self) -> f64 {
+        libm::atan2(self.tangent.y, self.tangent.x)
+    }
+
     /// Unit normal pointing left of the driving direction.
     pub fn normal(&self) -> DVec2 {
         self.tangent.perp()
@@ -150,14 +153,7 @@ impl SmoothLoop {
             - 3.0 * cross * d1.dot(d2) / (speed2 * speed2 * speed))
             / speed;
         let tangent = d1 / speed;
-        LinePoint {
-            s: self.wrap(s),
-            pos: DVec2::new(px.value, py.value),
-            tangent,
-            heading: libm::atan2(tangent.y, tangent.x),
-            kappa,
-            dkappa,
-        }
+        LinePoint { s: self.wrap(s), pos: DVec2::new(px.value, py.value), tangent, kappa, dkappa }
     }
 
     /// Cartesian position of Frenet `(s, n)`, m.

@@ -250,6 +250,14 @@ pub fn group(
             if failure.is_some() {
                 continue;
             }
+            let recovery = recovery_band(start_excess, st.t, horizon);
+            // Point 0 is the start state, fixed by the previous plan: no candidate can change it,
+            // so it is not held against any of them. The track-limits test needs only n, so it
+            // runs before the (costlier) kinematics and rejects off-track candidates cheaply.
+            if k > 0 && excess(n, st, vehicle) > recovery {
+                failure = Some(Failure { check: Check::TrackLimits, point: k });
+                continue;
+            }
             let point = match kinematics(st, state, vehicle) {
                 Ok(p) => p,
                 Err(check) => {
@@ -257,9 +265,6 @@ pub fn group(
                     continue;
                 }
             };
-            let recovery = recovery_band(start_excess, st.t, horizon);
-            // Point 0 is the start state, fixed by the previous plan: no candidate can change it,
-            // so it is not held against any of them.
             if let Some(check) = first_failed_check(&point, n, st, vehicle, recovery).filter(|_| k > 0) {
                 failure = Some(Failure { check, point: k });
                 continue;

@@ -4,6 +4,7 @@
 //! [`render`]. Errors come back to JavaScript as `Error` objects whose message names the
 //! file, line and column; a failed load leaves the current track untouched.
 
+mod bench;
 mod driving;
 mod render;
 mod render_plan;

@@ -1,0 +1,50 @@
+//! One planning cycle with one slower opponent 30 m ahead on the shipped Yas Marina layout:
+//! the 15×40 grid and the doubled (relative) 1200-candidate grid, 30 points each. Native only.
+
+#[cfg(not(target_arch = "wasm32"))]
+mod bench {
+    use criterion::Criterion;
+    use overtake::planner::{self, FrenetState, PlannerConfig, Prediction, ReferenceLine, WeightSet};
+    use overtake::track::Track;
+    use overtake::vehicle::Vehicle;
+
+    pub fn planner_cycle(c: &mut Criterion) {
+        let track = Track::parse("yas_marina.json", include_str!("../tracks/yas_marina.json")).unwrap();
+        let vehicle = Vehicle::ego_preset();
+        let reference = ReferenceLine::for_track(&track, &vehicle).unwrap();
+        let v = reference.road(500.0).v_ref;
+        let ego = FrenetState { s: 500.0, s_dot: v, ..FrenetState::default() };
+        let opponent = FrenetState { s: 530.0, s_dot: 0.8 * v, ..FrenetState::default() };
+        for relative in [false, true] {
+            let config = PlannerConfig { relative, ..PlannerConfig::default() };
+            let prediction = Prediction::constant_speed(&opponent, &config.times(), 4.9, 1.93);
+            let name = format!("planner cycle, {} candidates x 30 points, 1 opponent", config.candidates());
+            c.bench_function(&name, |b| {
+                b.iter(|| {
+                    planner::plan(
+                        &reference,
+                        &vehicle,
+                        &config,
+                        &ego,
+                        std::slice::from_ref(&prediction),
+                        &WeightSet::NR,
+                    )
+                    .chosen
+                })
+            });
+        }
+        // Baseline measured in the same run: evaluating the reference line at 1200 stations,
+        // the part of a cycle no candidate count can avoid.
+        c.bench_function("baseline: 1200 reference-line queries", |b| {
+            b.iter(|| (0..1200).map(|k| reference.line().at(500.0 + 0.2 * k as f64).kappa).sum::<f64>())
+        });
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+criterion::criterion_group!(benches, bench::planner_cycle);
+#[cfg(not(target_arch = "wasm32"))]
+criterion::criterion_main!(benches);
+
+#[cfg(target_arch = "wasm32")]
+fn main() {}

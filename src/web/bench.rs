@@ -1,0 +1,66 @@
+//! A planning-cycle fixture for timing the wasm build (in Node, `scripts/bench-wasm`): the same
+//! set-up as `overtake bench planner`, with the clock on the JavaScript side.
+
+use wasm_bindgen::prelude::*;
+
+use crate::planner::{self, FrenetState, PlannerConfig, Prediction, ReferenceLine, WeightSet};
+use crate::track::Track;
+use crate::vehicle::Vehicle;
+
+/// Where the ego starts, m, and the gap to the slower opponent ahead, m (as the native bench).
+const EGO_START_M: f64 = 500.0;
+const OPPONENT_GAP_M: f64 = 30.0;
+
+/// One planning situation, ready to be planned again and again.
+#[wasm_bindgen]
+pub struct PlannerBench {
+    reference: ReferenceLine,
+    vehicle: Vehicle,
+    config: PlannerConfig,
+    ego: FrenetState,
+    prediction: Prediction,
+}
+
+#[wasm_bindgen]
+impl PlannerBench {
+    /// The situation on the track `text` (any track format) with the `lateral` × `speed` grid,
+    /// doubled by the relative set when `relative`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(text: &str, lateral: usize, speed: usize, relative: bool) -> Result<PlannerBench, JsError> {
+        let track = Track::parse("bench track", text).map_err(|e| JsError::new(&e.to_string()))?;
+        let vehicle = Vehicle::ego_preset();
+        let reference = ReferenceLine::for_track(&track, &vehicle).map_err(|e| JsError::new(&e))?;
+        let config = PlannerConfig {
+            lateral_samples: lateral,
+            speed_samples: speed,
+            relative,
+            ..PlannerConfig::default()
+        };
+        config.validate().map_err(|e| JsError::new(&e))?;
+        let v = reference.road(EGO_START_M).v_ref;
+        let ego = FrenetState { s: EGO_START_M, s_dot: v, ..FrenetState::default() };
+        let opponent =
+            FrenetState { s: EGO_START_M + OPPONENT_GAP_M, s_dot: 0.8 * v, ..FrenetState::default() };
+        let prediction =
+            Prediction::constant_speed(&opponent, &config.times(), vehicle.length_m, vehicle.width_m);
+        Ok(PlannerBench { reference, vehicle, config, ego, prediction })
+    }
+
+    /// Plans once; returns the number of feasible candidates (so the work cannot be skipped).
+    pub fn cycle(&self) -> usize {
+        let plan = planner::plan(
+            &self.reference,
+            &self.vehicle,
+            &self.config,
+            &self.ego,
+            std::slice::from_ref(&self.prediction),
+            &WeightSet::NR,
+        );
+        plan.feasible()
+    }
+
+    /// Candidates per cycle.
+    pub fn candidates(&self) -> usize {
+        self.config.candidates()
+    }
+}
