@@ -4,7 +4,7 @@
 #[cfg(not(target_arch = "wasm32"))]
 mod bench {
     use criterion::Criterion;
-    use overtake::planner::{self, FrenetState, PlannerConfig, Prediction, ReferenceLine, WeightSet};
+    use overtake::planner::{self, PlannerConfig, ReferenceLine, WeightSet, fixture};
     use overtake::track::Track;
     use overtake::vehicle::Vehicle;
 
@@ -12,12 +12,9 @@ mod bench {
         let track = Track::parse("yas_marina.json", include_str!("../tracks/yas_marina.json")).unwrap();
         let vehicle = Vehicle::ego_preset();
         let reference = ReferenceLine::for_track(&track, &vehicle).unwrap();
-        let v = reference.road(500.0).v_ref;
-        let ego = FrenetState { s: 500.0, s_dot: v, ..FrenetState::default() };
-        let opponent = FrenetState { s: 530.0, s_dot: 0.8 * v, ..FrenetState::default() };
         for relative in [false, true] {
             let config = PlannerConfig { relative, ..PlannerConfig::default() };
-            let prediction = Prediction::constant_speed(&opponent, &config.times(), 4.9, 1.93);
+            let (ego, prediction) = fixture::one_opponent_ahead(&reference, &vehicle, &config);
             let name = format!("planner cycle, {} candidates x 30 points, 1 opponent", config.candidates());
             c.bench_function(&name, |b| {
                 b.iter(|| {

@@ -2,13 +2,14 @@
 //! (reads ../shared/tracks-reference: skipped where absent), and `overtake lap` keeps its contract.
 #![cfg(not(target_arch = "wasm32"))] // reads files and spawns the binary: native only
 
-use std::path::Path;
 use std::process::Command;
 
 use overtake::planner::{PlannerConfig, ReferenceLine, WeightSet};
 use overtake::sim;
 use overtake::track::Track;
 use overtake::vehicle::Vehicle;
+
+mod common;
 
 /// Circuits where NR still leaves the track (open work in the planner issue): corners entered
 /// braking and turning at once (Norisring's 7-10 m hairpins, fast sequences at Sepang and
@@ -18,16 +19,7 @@ const KNOWN_OFF_TRACK: [&str; 3] = ["Norisring", "Sepang", "Silverstone"];
 
 #[test]
 fn nominal_racing_laps_every_reference_circuit_on_track() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/tracks-reference/tracks");
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        eprintln!(
-            "SKIP: {} not found (reference data exists only beside the workplace checkout)",
-            dir.display()
-        );
-        return;
-    };
-    let mut paths: Vec<_> = entries.map(|e| e.unwrap().path()).collect();
-    paths.sort();
+    let Some(paths) = common::reference_circuits() else { return };
     assert_eq!(paths.len(), 25);
     let vehicle = Vehicle::ego_preset();
     let mut off_track = Vec::new();

@@ -2,7 +2,8 @@
 //! ../shared/tracks-reference (skipped where that folder is absent) and on synthetic tracks.
 #![cfg(not(target_arch = "wasm32"))] // reads files: native only
 
-use std::path::{Path, PathBuf};
+mod common;
+
 use std::time::Instant;
 
 use glam::DVec2;
@@ -13,23 +14,6 @@ use overtake::vehicle::Vehicle;
 
 /// Distance the car centre keeps from each edge in these tests, m.
 const CLEARANCE_M: f64 = 1.2;
-
-fn reference_tracks() -> Option<Vec<PathBuf>> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/tracks-reference/tracks");
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        eprintln!(
-            "SKIP: {} not found (reference data exists only beside the workplace checkout)",
-            dir.display()
-        );
-        return None;
-    };
-    let mut files: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
-        .collect();
-    files.sort();
-    Some(files)
-}
 
 /// Signed three-point circle curvature at every vertex of a closed polyline, 1/m.
 fn menger(points: &[DVec2]) -> Vec<f64> {
@@ -79,7 +63,7 @@ fn ring(radius: f64, count: usize) -> Vec<DVec2> {
 
 #[test]
 fn every_reference_circuit_gets_a_feasible_raceline_with_less_curvature() {
-    let Some(files) = reference_tracks() else { return };
+    let Some(files) = common::reference_circuits() else { return };
     assert_eq!(files.len(), 25, "the reference folder holds 25 circuits");
     let options = RacelineOptions::default();
     let mut shorter = 0;

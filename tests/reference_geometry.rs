@@ -2,28 +2,13 @@
 //! track files. Where ../shared is absent (a fresh clone) each test prints SKIP and passes.
 #![cfg(not(target_arch = "wasm32"))] // reads files: native only
 
-use std::path::{Path, PathBuf};
-
 use overtake::geometry::Frenet;
 use overtake::track::Track;
 
-fn shared(sub: &str) -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/tracks-reference").join(sub);
-    if dir.exists() {
-        Some(dir)
-    } else {
-        eprintln!(
-            "SKIP: {} not found (reference data exists only beside the workplace checkout)",
-            dir.display()
-        );
-        None
-    }
-}
+mod common;
 
 fn circuits() -> Vec<Track> {
-    let Some(dir) = shared("tracks") else { return Vec::new() };
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).collect();
-    paths.sort();
+    let Some(paths) = common::reference_circuits() else { return Vec::new() };
     paths.iter().map(|p| Track::load(p).unwrap()).collect()
 }
 
@@ -97,7 +82,7 @@ fn curvature_of_the_real_circuits_is_plausible() {
 
 #[test]
 fn three_d_tracks_load_with_banking_and_slope() {
-    let Some(dir) = shared("3d/sampling_based_3D_local_planning") else { return };
+    let Some(dir) = common::reference("3d/sampling_based_3D_local_planning") else { return };
     let lvms = Track::load(&dir.join("lvms_3d_smoothed.csv")).unwrap();
     let mpcb = Track::load(&dir.join("mpcb_3d_smoothed.csv")).unwrap();
     assert!(lvms.is_3d() && mpcb.is_3d());

@@ -3,33 +3,16 @@
 //! (a fresh clone), those tests say so and pass without checking.
 #![cfg(not(target_arch = "wasm32"))] // reads files and spawns processes: native only
 
-use std::path::{Path, PathBuf};
-
 use overtake::track::{Location, Track};
 
-fn reference_tracks() -> Option<Vec<PathBuf>> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/tracks-reference/tracks");
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        eprintln!(
-            "SKIP: {} not found (reference data exists only beside the workplace checkout)",
-            dir.display()
-        );
-        return None;
-    };
-    let mut files: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
-        .collect();
-    files.sort();
-    Some(files)
-}
+mod common;
 
 /// Official lap lengths (km) from the reference README, for the centreline-length check.
 const OFFICIAL_KM: [(&str, f64); 3] = [("Monza", 5.793), ("YasMarina", 5.554), ("Spa", 7.004)];
 
 #[test]
 fn every_reference_circuit_loads_with_plausible_geometry() {
-    let Some(files) = reference_tracks() else { return };
+    let Some(files) = common::reference_circuits() else { return };
     assert_eq!(files.len(), 25, "the reference folder holds 25 circuits");
     for path in files {
         let track = Track::load(&path).unwrap_or_else(|e| panic!("{e}"));
@@ -51,7 +34,7 @@ fn every_reference_circuit_loads_with_plausible_geometry() {
 
 #[test]
 fn driving_direction_matches_the_real_circuits() {
-    let Some(files) = reference_tracks() else { return };
+    let Some(files) = common::reference_circuits() else { return };
     let area = |name: &str| {
         let path = files.iter().find(|p| p.file_stem().is_some_and(|s| s == name)).expect(name);
         Track::load(path).unwrap().centerline().signed_area()

@@ -7,6 +7,7 @@
 //! them: points, status (first failed check and where), each cost term and the total.
 
 mod evaluate;
+pub mod fixture;
 mod polynomial;
 mod prediction;
 mod reference;

@@ -3,13 +3,9 @@
 
 use wasm_bindgen::prelude::*;
 
-use crate::planner::{self, FrenetState, PlannerConfig, Prediction, ReferenceLine, WeightSet};
+use crate::planner::{self, FrenetState, PlannerConfig, Prediction, ReferenceLine, WeightSet, fixture};
 use crate::track::Track;
 use crate::vehicle::Vehicle;
-
-/// Where the ego starts, m, and the gap to the slower opponent ahead, m (as the native bench).
-const EGO_START_M: f64 = 500.0;
-const OPPONENT_GAP_M: f64 = 30.0;
 
 /// One planning situation, ready to be planned again and again.
 #[wasm_bindgen]
@@ -37,12 +33,7 @@ impl PlannerBench {
             ..PlannerConfig::default()
         };
         config.validate().map_err(|e| JsError::new(&e))?;
-        let v = reference.road(EGO_START_M).v_ref;
-        let ego = FrenetState { s: EGO_START_M, s_dot: v, ..FrenetState::default() };
-        let opponent =
-            FrenetState { s: EGO_START_M + OPPONENT_GAP_M, s_dot: 0.8 * v, ..FrenetState::default() };
-        let prediction =
-            Prediction::constant_speed(&opponent, &config.times(), vehicle.length_m, vehicle.width_m);
+        let (ego, prediction) = fixture::one_opponent_ahead(&reference, &vehicle, &config);
         Ok(PlannerBench { reference, vehicle, config, ego, prediction })
     }
 

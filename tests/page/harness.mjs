@@ -5,6 +5,7 @@ import { mkdtempSync, mkdirSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { after, before } from 'node:test';
 import { chromium } from 'playwright-core';
 
 export const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
@@ -81,3 +82,22 @@ export async function canvasProbe(page, points) {
 
 export const colourDistance = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
 export const hex = (h) => [1, 3, 5].map((i) => parseInt(h.slice(i, i + 2), 16));
+
+/** Registers before/after hooks that start the server and the browser for a test file; the
+ * returned object has `url` and `context` once the hooks have run. */
+export function useServerAndBrowser() {
+  const env = { url: null, context: null };
+  let server;
+  let browser;
+  before(async () => {
+    server = await startServer();
+    browser = await launch();
+    env.url = server.url;
+    env.context = browser.context;
+  });
+  after(async () => {
+    await browser?.close();
+    server?.stop();
+  });
+  return env;
+}

@@ -1,24 +1,15 @@
 // The car drives with the planner; mode and sliders re-plan the step; hover explains a candidate.
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { SCREENSHOTS, canvasProbe, launch, openPage, startServer } from './harness.mjs';
+import { SCREENSHOTS, canvasProbe, openPage, useServerAndBrowser } from './harness.mjs';
 
-let server;
-let browser;
-before(async () => {
-  server = await startServer();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  server?.stop();
-});
+const env = useServerAndBrowser();
 
 const status = (page) => page.evaluate(() => window.overtake.status());
 
 test('the race advances in real time', async () => {
-  const { page, errors } = await openPage(browser.context, server.url);
+  const { page, errors } = await openPage(env.context, env.url);
   const [t0, steps0, s0] = await status(page);
   await page.waitForTimeout(1500);
   const [t1, steps1, s1, , v] = await status(page);
@@ -33,7 +24,7 @@ test('the race advances in real time', async () => {
 });
 
 test('changing the mode or a slider re-plans the current step', async () => {
-  const { page, errors } = await openPage(browser.context, server.url);
+  const { page, errors } = await openPage(env.context, env.url);
   await page.evaluate(() => window.overtake.pause());
   const snapshot = async () =>
     page.evaluate(() => {
@@ -67,7 +58,7 @@ test('changing the mode or a slider re-plans the current step', async () => {
 });
 
 test('hovering a candidate shows its five cost terms', async () => {
-  const { page, errors } = await openPage(browser.context, server.url);
+  const { page, errors } = await openPage(env.context, env.url);
   await page.evaluate(() => window.overtake.pause());
   const chosen = await page.evaluate(() => window.overtake.chosenCandidate());
   const [x, y] = await page.evaluate((c) => window.overtake.candidatePointPx(c, 20), chosen);
@@ -86,7 +77,7 @@ test('hovering a candidate shows its five cost terms', async () => {
 });
 
 test('bad weights are refused with a message and change nothing', async () => {
-  const { page, errors } = await openPage(browser.context, server.url);
+  const { page, errors } = await openPage(env.context, env.url);
   await page.evaluate(() => window.overtake.pause());
   const before = await page.evaluate(() => window.overtake.weights());
   const message = await page.evaluate(() => {

@@ -1,24 +1,15 @@
 // The page draws the selected track, switches tracks, and keeps the old track on bad input.
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { SCREENSHOTS, canvasProbe, colourDistance, hex, launch, openPage, startServer } from './harness.mjs';
+import { SCREENSHOTS, canvasProbe, colourDistance, hex, openPage, useServerAndBrowser } from './harness.mjs';
 
 // The light palette of src/web/render.rs (headless chromium prefers the light scheme).
 const EDGE = hex('#1d2430');
 const BACKGROUND = hex('#f4f5f7');
 const PROBES = 64;
 
-let server;
-let browser;
-before(async () => {
-  server = await startServer();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  server?.stop();
-});
+const env = useServerAndBrowser();
 
 /** Stops the race and shows the whole track, so the drawing holds still for pixel reads. */
 async function still(page) {
@@ -41,7 +32,7 @@ async function edgeHits(page) {
 }
 
 test('loads without console errors and draws the track edges', async () => {
-  const { page, errors } = await openPage(browser.context, server.url);
+  const { page, errors } = await openPage(env.context, env.url);
   const track = await page.evaluate(() => window.overtake.track());
   assert.equal(track.name, 'Yas Marina');
   assert.ok(Math.abs(track.length_m - 5554) < 0.02 * 5554, `length ${track.length_m}`);
@@ -57,7 +48,7 @@ test('loads without console errors and draws the track edges', async () => {
 });
 
 test('switching the track redraws a different circuit', async () => {
-  const { page, errors } = await openPage(browser.context, server.url);
+  const { page, errors } = await openPage(env.context, env.url);
   const before = await edgeHits(page);
   const options = await page.$$eval('#track-select option', (o) => o.map((x) => x.value));
   assert.ok(options.length >= 2, `track list: ${options}`);
@@ -75,7 +66,7 @@ test('switching the track redraws a different circuit', async () => {
 });
 
 test('the window resizing re-fits the drawing', async () => {
-  const { page, errors } = await openPage(browser.context, server.url);
+  const { page, errors } = await openPage(env.context, env.url);
   const wide = await edgeHits(page);
   await page.setViewportSize({ width: 520, height: 700 });
   await page.waitForFunction((w) => document.getElementById('view').width !== w, wide.probe.width);
@@ -87,7 +78,7 @@ test('the window resizing re-fits the drawing', async () => {
 });
 
 test('a malformed CSV shows an error naming line and column and keeps the track', async () => {
-  const { page, errors } = await openPage(browser.context, server.url);
+  const { page, errors } = await openPage(env.context, env.url);
   const before = await edgeHits(page);
   const csv = '# x_m,y_m,w_tr_right_m,w_tr_left_m\n0,0,5,5\n100,0,5,-2\n100,100,5,5\n0,100,5,5\n';
   await page.setInputFiles('#track-file', { name: 'broken.csv', mimeType: 'text/csv', buffer: Buffer.from(csv) });
@@ -103,7 +94,7 @@ test('a malformed CSV shows an error naming line and column and keeps the track'
 });
 
 test('a missing track file shows an error and keeps the track', async () => {
-  const { page, errors } = await openPage(browser.context, server.url);
+  const { page, errors } = await openPage(env.context, env.url);
   const ok = await page.evaluate(() => window.overtake.selectTrack('missing.json'));
   assert.equal(ok, false);
   assert.match(await page.textContent('#error'), /tracks\/missing\.json: could not be loaded \(HTTP 404\)/);
@@ -115,7 +106,7 @@ test('a missing track file shows an error and keeps the track', async () => {
 });
 
 test('a dropped CSV becomes the track, named after its file', async () => {
-  const { page, errors } = await openPage(browser.context, server.url);
+  const { page, errors } = await openPage(env.context, env.url);
   const csv = ['# x_m,y_m,w_tr_right_m,w_tr_left_m'];
   for (let k = 0; k < 120; k += 1) {
     const a = (2 * Math.PI * k) / 120;
@@ -134,7 +125,7 @@ test('a dropped CSV becomes the track, named after its file', async () => {
 });
 
 test('the raceline is drawn coloured by its speed, with a legend', async () => {
-  const { page, errors } = await openPage(browser.context, server.url);
+  const { page, errors } = await openPage(env.context, env.url);
   const withoutRaceline = await edgeHits(page);
   await page.click('#show-raceline');
   await page.evaluate(() => window.overtake.setShowInfeasible?.(false));

@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use overtake::planner::{self, FrenetState, PlannerConfig, Prediction, ReferenceLine, WeightSet};
+use overtake::planner::{self, PlannerConfig, ReferenceLine, WeightSet, fixture};
 use overtake::track::Track;
 use overtake::vehicle::Vehicle;
 
@@ -12,10 +12,6 @@ use crate::failure::Failure;
 use crate::inputs;
 
 const SPEC: Spec = Spec { options: &["grid", "track", "runs"], flags: &["relative", "json"] };
-/// Where on the lap the benchmark's ego starts, m.
-const EGO_START_M: f64 = 500.0;
-/// Gap to the opponent ahead, m.
-const OPPONENT_GAP_M: f64 = 30.0;
 
 /// Runs `overtake bench <what>` with the arguments after `bench`.
 pub fn main(argv: &[String]) -> Result<(), Failure> {
@@ -46,11 +42,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     };
     let vehicle = Vehicle::ego_preset();
     let reference = ReferenceLine::for_track(&track, &vehicle).map_err(Failure::usage)?;
-    let v = reference.road(EGO_START_M).v_ref;
-    let ego = FrenetState { s: EGO_START_M, s_dot: v, ..FrenetState::default() };
-    let opponent = FrenetState { s: EGO_START_M + OPPONENT_GAP_M, s_dot: 0.8 * v, ..FrenetState::default() };
-    let prediction =
-        Prediction::constant_speed(&opponent, &config.times(), vehicle.length_m, vehicle.width_m);
+    let (ego, prediction) = fixture::one_opponent_ahead(&reference, &vehicle, &config);
     let mut micros = Vec::with_capacity(runs);
     let mut feasible = 0;
     for _ in 0..runs {
