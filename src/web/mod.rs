@@ -36,9 +36,13 @@ pub struct RacelineView {
     pub profile: SpeedProfile,
 }
 
-/// A loaded track with what the page derives from it.
+/// A loaded track with what the page derives from it (computed once, drawn every frame).
 struct Loaded {
     track: Track,
+    /// Left and right edge points, m.
+    edges: [Vec<DVec2>; 2],
+    /// Bounding box of the edges, m.
+    bounds: crate::geometry::Bounds,
     raceline: Result<RacelineView, String>,
     /// The ego driving alone on the raceline's reference line (none without a raceline).
     car: Option<SoloCar>,
@@ -100,7 +104,9 @@ impl Sandbox {
             let line = ReferenceLine::along(reference::raceline_loop(&track, &o), &track, &self.vehicle);
             SoloCar::new(line, self.vehicle.clone(), PlannerConfig::default(), self.weights, 0.0)
         });
-        self.loaded = Some(Loaded { track, raceline, car });
+        let edges = [track.left_edge(), track.right_edge()];
+        let bounds = track.bounds();
+        self.loaded = Some(Loaded { track, edges, bounds, raceline, car });
         Ok(())
     }
 
@@ -157,8 +163,15 @@ impl Sandbox {
     /// step, and its candidate fan (or only the background before the first load).
     pub fn render(&self, fraction: f64) {
         render::clear(&self.ctx, self.size_px(), self.theme);
-        if let (Some(track), Some(view)) = (self.track(), self.view()) {
-            render::track(&self.ctx, track, &view, self.device_pixel_ratio, self.theme);
+        if let (Some(loaded), Some(view)) = (self.loaded.as_ref(), self.view()) {
+            render::track(
+                &self.ctx,
+                &loaded.track,
+                &loaded.edges,
+                &view,
+                self.device_pixel_ratio,
+                self.theme,
+            );
             if let Some(raceline) = self.raceline().filter(|_| self.show_raceline) {
                 render::raceline(&self.ctx, raceline, &view, self.device_pixel_ratio);
                 render::speed_legend(
@@ -180,9 +193,9 @@ impl Sandbox {
     /// left and then the right edge as drawn; the page tests read pixels there.
     #[wasm_bindgen(js_name = edgeProbePoints)]
     pub fn edge_probe_points(&self, count: usize) -> Vec<f64> {
-        let (Some(track), Some(view)) = (self.track(), self.view()) else { return Vec::new() };
+        let (Some(loaded), Some(view)) = (self.loaded.as_ref(), self.view()) else { return Vec::new() };
         let mut out = Vec::with_capacity(4 * count);
-        for edge in [track.left_edge(), track.right_edge()] {
+        for edge in &loaded.edges {
             for k in 0..count {
                 let p = view.to_px(edge[k * edge.len() / count.max(1)]);
                 out.extend([p.x, p.y]);
@@ -231,7 +244,7 @@ impl Sandbox {
     }
 
     fn view(&self) -> Option<ViewTransform> {
-        let track = self.track()?;
+        let bounds = self.loaded.as_ref()?.bounds;
         let margin = MARGIN_CSS_PX * self.device_pixel_ratio;
         if self.follow
             && let Some(car) = self.car()
@@ -242,7 +255,7 @@ impl Sandbox {
             let around = crate::geometry::Bounds { min: centre - half, max: centre + half };
             return Some(ViewTransform::fit(around, self.size_px(), margin));
         }
-        Some(ViewTransform::fit(track.bounds(), self.size_px(), margin))
+        Some(ViewTransform::fit(bounds, self.size_px(), margin))
     }
 }
 

@@ -53,23 +53,30 @@ pub fn clear(ctx: &CanvasRenderingContext2d, size_px: DVec2, theme: Theme) {
     ctx.fill_rect(0.0, 0.0, size_px.x, size_px.y);
 }
 
-/// Draws `track` through `view`; line widths are `dpr` device px per CSS px.
-pub fn track(ctx: &CanvasRenderingContext2d, track: &Track, view: &ViewTransform, dpr: f64, theme: Theme) {
+/// Draws `track` with its `[left, right]` edge points through `view`; line widths are `dpr`
+/// device px per CSS px.
+pub fn track(
+    ctx: &CanvasRenderingContext2d,
+    track: &Track,
+    edges: &[Vec<DVec2>; 2],
+    view: &ViewTransform,
+    dpr: f64,
+    theme: Theme,
+) {
     let palette = theme.palette();
-    let left = track.left_edge();
-    let right = track.right_edge();
+    let [left, right] = edges;
 
     // Road: the ring between the edges, filled with the even-odd rule so the infield stays clear.
     ctx.begin_path();
-    trace_loop(ctx, view, &left);
-    trace_loop(ctx, view, &right);
+    trace_loop(ctx, view, left);
+    trace_loop(ctx, view, right);
     ctx.set_fill_style_str(palette.road);
     ctx.fill_with_canvas_winding_rule(web_sys::CanvasWindingRule::Evenodd);
 
     ctx.set_line_join("round");
     ctx.set_stroke_style_str(palette.edge);
     ctx.set_line_width(2.0 * dpr);
-    for edge in [&left, &right] {
+    for edge in [left, right] {
         ctx.begin_path();
         trace_loop(ctx, view, edge);
         ctx.stroke();
