@@ -188,20 +188,32 @@ pub fn first_failed_check(
     vehicle: &Vehicle,
     recovery: f64,
 ) -> Option<Check> {
+    check_point(point, n, station, vehicle, recovery).err()
+}
+
+/// The five checks of `point`; on success its tyre utilisation, which the cost reuses.
+fn check_point(
+    point: &PointKinematics,
+    n: f64,
+    station: &Station,
+    vehicle: &Vehicle,
+    recovery: f64,
+) -> Result<f64, Check> {
     let clearance = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M - recovery;
     if point.kappa.abs() > vehicle.kappa_max_per_m {
-        Some(Check::Curvature)
-    } else if point.v > vehicle.v_max_mps {
-        Some(Check::Speed)
-    } else if n > station.road.w_left - clearance || n < clearance - station.road.w_right {
-        Some(Check::TrackLimits)
-    } else if point.apparent.ax > vehicle.engine_ax(point.v) {
-        Some(Check::Engine)
-    } else if utilisation(point, vehicle) > 1.0 {
-        Some(Check::Acceleration)
-    } else {
-        None
+        return Err(Check::Curvature);
     }
+    if point.v > vehicle.v_max_mps {
+        return Err(Check::Speed);
+    }
+    if n > station.road.w_left - clearance || n < clearance - station.road.w_right {
+        return Err(Check::TrackLimits);
+    }
+    if point.apparent.ax > vehicle.engine_ax(point.v) {
+        return Err(Check::Engine);
+    }
+    let u = utilisation(point, vehicle);
+    if u > 1.0 { Err(Check::Acceleration) } else { Ok(u) }
 }
 
 /// How far beyond the clearance a candidate may be at time `t` (s) when its start already is
@@ -223,6 +235,29 @@ pub fn utilisation(point: &PointKinematics, vehicle: &Vehicle) -> f64 {
     vehicle.tyre_limits(point.v, point.apparent.load).utilisation(point.apparent.ax, point.apparent.ay)
 }
 
+/// A proximity factor below this adds nothing measurable to any cost.
+const NEGLIGIBLE: f64 = 1e-12;
+
+/// An opponent's longitudinal relation to one station.
+struct Longitudinal {
+    /// Gap from the ego's s to the opponent's, wrapped into half a lap either way, m.
+    ds: f64,
+    /// exp(−k_s·Δs²)·exp(−4(t/T)²).
+    gaussian: f64,
+}
+
+/// `ds` (m) wrapped into [−lap/2, lap/2].
+fn wrapped_gap(ds: f64, lap: f64) -> f64 {
+    let d = ds % lap;
+    if d > 0.5 * lap {
+        d - lap
+    } else if d < -0.5 * lap {
+        d + lap
+    } else {
+        d
+    }
+}
+
 /// Evaluates every candidate of `group` and appends it to `out`.
 pub fn group(
     reference: &ReferenceLine,
@@ -239,6 +274,31 @@ pub fn group(
     let fades: Vec<f64> = times.iter().map(|t| libm::exp(-4.0 * (t / horizon) * (t / horizon))).collect();
     let lap = reference.length();
     let start_excess = group.lat.first().map_or(0.0, |lat| excess(lat.eval(0.0)[0], &stations[0], vehicle));
+    // Everything about each opponent that depends only on the longitudinal profile, once per
+    // group instead of once per candidate: the wrapped gap and the faded longitudinal Gaussian.
+    let longitudinal: Vec<Vec<Longitudinal>> = stations
+        .iter()
+        .enumerate()
+        .map(|(k, st)| {
+            opponents
+                .iter()
+                .map(|opp| {
+                    let ds = wrapped_gap(opp.s[k] - st.lon[0], lap);
+                    Longitudinal { ds, gaussian: libm::exp(-scales.proximity_ks * ds * ds) * fades[k] }
+                })
+                .collect()
+        })
+        .collect();
+    // Centre distances below which the two footprints (plus the margin) overlap, m.
+    let reaches: Vec<(f64, f64)> = opponents
+        .iter()
+        .map(|o| {
+            (
+                0.5 * (vehicle.length_m + o.length_m) + scales.collision_margin_m,
+                0.5 * (vehicle.width_m + o.width_m) + scales.collision_margin_m,
+            )
+        })
+        .collect();
     for lat in &group.lat {
         let mut failure: Option<Failure> = None;
         let mut terms = TermCosts::default();
@@ -265,29 +325,26 @@ pub fn group(
                     continue;
                 }
             };
-            if let Some(check) = first_failed_check(&point, n, st, vehicle, recovery).filter(|_| k > 0) {
-                failure = Some(Failure { check, point: k });
-                continue;
-            }
+            let u = match check_point(&point, n, st, vehicle, recovery) {
+                Ok(u) => u,
+                Err(_) if k == 0 => utilisation(&point, vehicle),
+                Err(check) => {
+                    failure = Some(Failure { check, point: k });
+                    continue;
+                }
+            };
             let weight = if k == 0 || k + 1 == stations.len() { 0.5 * dt } else { dt };
             let dv = point.v - st.road.v_ref;
             let c_v = if dv > 0.0 { scales.overspeed_factor * dv * dv } else { dv * dv };
-            let u = utilisation(&point, vehicle);
             let u2 = u * u;
             let u8 = u2 * u2 * u2 * u2;
             let (mut c_pr, mut c_c) = (0.0, 0.0);
-            for opp in opponents {
-                let mut ds = (opp.s[k] - st.lon[0]) % lap;
-                if ds > 0.5 * lap {
-                    ds -= lap;
-                } else if ds < -0.5 * lap {
-                    ds += lap;
-                }
+            for ((opp, near), &(reach_s, reach_n)) in opponents.iter().zip(&longitudinal[k]).zip(&reaches) {
                 let dn = opp.n[k] - n;
-                c_pr += libm::exp(-scales.proximity_ks * ds * ds - scales.proximity_kn * dn * dn) * fades[k];
-                let reach_s = 0.5 * (vehicle.length_m + opp.length_m) + scales.collision_margin_m;
-                let reach_n = 0.5 * (vehicle.width_m + opp.width_m) + scales.collision_margin_m;
-                if ds.abs() < reach_s && dn.abs() < reach_n {
+                if near.gaussian > NEGLIGIBLE {
+                    c_pr += near.gaussian * libm::exp(-scales.proximity_kn * dn * dn);
+                }
+                if near.ds.abs() < reach_s && dn.abs() < reach_n {
                     let soon = st.t.max(0.1);
                     c_c += ((point.v - opp.v[k]).abs() + 1.0) / (soon * soon);
                 }
