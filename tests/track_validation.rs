@@ -88,3 +88,39 @@ fn extra_csv_column_values_are_named() {
     let err = reject("extra.csv", &csv(&rows));
     assert!(err.to_string().contains("line 6: expected 4 columns, found 5 (extra value `9`)"), "{err}");
 }
+
+/// A small closed 3D track in the smoothed format: a circle of 100 m, banked 5°, 2 m steps.
+fn smoothed_3d(right_edge: f64) -> String {
+    let mut text = String::from(
+        "s_m,x_m,y_m,z_m,theta_rad,mu_rad,phi_rad,dtheta_radpm,dmu_radpm,dphi_radpm,w_tr_right_m,w_tr_left_m,omega_x_radpm,omega_y_radpm,omega_z_radpm\n",
+    );
+    for k in 0..=314 {
+        let a = k as f64 * 2.0 / 100.0;
+        let bank = -5f64.to_radians();
+        text.push_str(&format!(
+            "{},{:.4},{:.4},0,{a},0,{bank},0.01,0,0,{right_edge},6,0,0,0.01\n",
+            k as f64 * 2.0,
+            100.0 * a.sin(),
+            100.0 - 100.0 * a.cos()
+        ));
+    }
+    text
+}
+
+#[test]
+fn the_smoothed_3d_format_loads_and_names_its_errors() {
+    let track = Track::parse("ring3d.csv", &smoothed_3d(-6.0)).unwrap_or_else(|e| panic!("{e}"));
+    assert!(track.is_3d());
+    assert!((track.attitude(100.0).bank.to_degrees() + 5.0).abs() < 1e-6);
+    assert!((track.w_right_at(50.0) - 6.0).abs() < 1e-9, "the signed right edge becomes a width");
+    // A right edge on the left of the centreline (positive) is refused, with line and column.
+    let err = reject("bad3d.csv", &smoothed_3d(1.0));
+    assert!(err.to_string().starts_with("bad3d.csv, line 2, column w_tr_right_m: edge at -1 m"), "{err}");
+    let header = smoothed_3d(-6.0).replacen("phi_rad", "roll_rad", 1);
+    let err = reject("header3d.csv", &header);
+    assert!(
+        err.to_string()
+            .starts_with("header3d.csv, line 1: header is `s_m,x_m,y_m,z_m,theta_rad,mu_rad,roll_rad"),
+        "{err}"
+    );
+}
