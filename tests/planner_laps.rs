@@ -11,11 +11,13 @@ use overtake::vehicle::Vehicle;
 
 mod common;
 
-/// Circuits where NR still leaves the track (open work in the planner issue): corners entered
-/// braking and turning at once (Norisring's 7-10 m hairpins, fast sequences at Sepang and
-/// Silverstone) where no quartic speed profile of the grid stays inside the gg limit and the
-/// least-violating fallback runs wide. The test fails if this list is wrong in either direction.
-const KNOWN_OFF_TRACK: [&str; 3] = ["Norisring", "Sepang", "Silverstone"];
+/// Circuits where NR, with the full 1200-candidate grid (the relative set on, as in the TUMRT
+/// planner), still leaves the track (open work in the planner issue): Norisring's 7-10 m
+/// hairpins, entered braking and turning at once, where no quartic speed profile of the grid
+/// stays inside the gg limit and the least-violating fallback runs wide. (With the 600-candidate
+/// grid alone, Sepang and Silverstone join the list.) The test fails if this list is wrong in
+/// either direction.
+const KNOWN_OFF_TRACK: [&str; 1] = ["Norisring"];
 
 #[test]
 fn nominal_racing_laps_every_reference_circuit_on_track() {
@@ -26,7 +28,8 @@ fn nominal_racing_laps_every_reference_circuit_on_track() {
     for path in paths {
         let track = Track::load(&path).unwrap();
         let reference = ReferenceLine::for_track(&track, &vehicle).unwrap();
-        let lap = sim::drive_lap(&reference, &vehicle, &PlannerConfig::default(), &WeightSet::NR);
+        let config = PlannerConfig { relative: true, ..PlannerConfig::default() };
+        let lap = sim::drive_lap(&reference, &vehicle, &config, &WeightSet::NR);
         println!(
             "{:>14}: lap {:.2} s (raceline profile {:.2} s), {} steps, {} fallback",
             track.name(),

@@ -1,5 +1,5 @@
-//! `overtake lap --track FILE --mode nr|ag|cd|custom [--weights W,W,W,W,W] [--vehicle FILE]
-//! [--json]`: one car, one lap from s = 0 with a static weight set.
+//! `overtake lap --track FILE --mode nr|ag|cd|custom [--weights W,W,W,W,W] [--relative]
+//! [--vehicle FILE] [--json]`: one car, one lap from s = 0 with a static weight set.
 
 use std::time::Instant;
 
@@ -10,7 +10,7 @@ use crate::args::{self, Spec};
 use crate::failure::Failure;
 use crate::inputs;
 
-const SPEC: Spec = Spec { options: &["track", "mode", "vehicle", "weights"], flags: &["json"] };
+const SPEC: Spec = Spec { options: &["track", "mode", "vehicle", "weights"], flags: &["json", "relative"] };
 
 /// Runs `overtake lap` with the arguments after the subcommand name.
 pub fn main(argv: &[String]) -> Result<(), Failure> {
@@ -30,7 +30,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let reference = ReferenceLine::for_track(&track, &vehicle)
         .map_err(|e| Failure::usage(format!("lap: {}: {e}", track.name())))?;
     let started = Instant::now();
-    let result = sim::drive_lap(&reference, &vehicle, &PlannerConfig::default(), &weights);
+    let config = PlannerConfig { relative: parsed.flag("relative"), ..PlannerConfig::default() };
+    let result = sim::drive_lap(&reference, &vehicle, &config, &weights);
     let compute_ms = started.elapsed().as_secs_f64() * 1e3;
     if parsed.flag("json") {
         let out = serde_json::json!({

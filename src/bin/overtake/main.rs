@@ -28,7 +28,7 @@ commands:
   author --layout FILE --out FILE.json          build a track file from a layout of straights and arcs
   lap-time --track FILE [--line raceline|centerline] [--vehicle FILE] [--json]
                                                 lap time of the speed profile
-  lap --track FILE --mode nr|ag|cd|custom [--weights W,W,W,W,W] [--vehicle FILE] [--json]
+  lap --track FILE --mode nr|ag|cd|custom [--weights W,W,W,W,W] [--relative] [--vehicle FILE] [--json]
                                                 one car drives one lap with the planner
   bench planner [--grid 15x40] [--relative] [--track FILE] [--runs N] [--json]
                                                 time one planning cycle with one opponent ahead
