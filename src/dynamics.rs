@@ -11,11 +11,11 @@
 //! the lateral offset's rate (ẇ in the road model) and the centre-of-gravity height are
 //! neglected, as in the planner this follows.
 
-use crate::track::{Attitude, RoadRates};
+use crate::track::{AttitudeTrig, RoadRates};
 use crate::vehicle::{G_MPS2, Vehicle};
 
 /// Smallest apparent vertical load factor used, so limits never vanish over a crest.
-pub const MIN_LOAD_FACTOR: f64 = 0.05;
+const MIN_LOAD_FACTOR: f64 = 0.05;
 
 /// Apparent accelerations and load at one point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,15 +39,17 @@ pub struct Motion {
     pub ax: f64,
     /// Kinematic lateral acceleration (positive left), m/s².
     pub ay: f64,
-    /// Heading relative to the road χ, rad.
-    pub chi: f64,
+    /// sin χ of the heading χ relative to the road.
+    pub sin_chi: f64,
+    /// cos χ.
+    pub cos_chi: f64,
 }
 
-/// The apparent accelerations for `motion` on road `attitude` with `rates`.
-pub fn apparent(motion: &Motion, attitude: &Attitude, rates: &RoadRates, vehicle: &Vehicle) -> Apparent {
-    let (sm, cm) = (libm::sin(attitude.pitch), libm::cos(attitude.pitch));
-    let (sp, cp) = (libm::sin(attitude.bank), libm::cos(attitude.bank));
-    let (sc, cc) = (libm::sin(motion.chi), libm::cos(motion.chi));
+/// The apparent accelerations for `motion` on a road with attitude sines and cosines `trig`
+/// and road-frame `rates`.
+pub fn apparent(motion: &Motion, trig: &AttitudeTrig, rates: &RoadRates, vehicle: &Vehicle) -> Apparent {
+    let (sm, cm, sp, cp) = (trig.sin_pitch, trig.cos_pitch, trig.sin_bank, trig.cos_bank);
+    let (sc, cc) = (motion.sin_chi, motion.cos_chi);
     let ax = motion.ax + vehicle.drag_decel(motion.v) + G_MPS2 * (-sm * cc + cm * sp * sc);
     let ay = motion.ay + G_MPS2 * (sm * sc + cm * sp * cc);
     let vertical = G_MPS2 * cm * cp - (-rates.x * sc + rates.y * cc) * motion.s_dot * motion.v;

@@ -84,8 +84,8 @@ pub struct Station {
     pub kappa: [f64; 2],
     /// Road data at s.
     pub road: super::RoadPoint,
-    /// sin and cos of pitch and bank: (sin μ, cos μ, sin φ, cos φ).
-    trig: [f64; 4],
+    /// sin and cos of pitch and bank.
+    trig: crate::track::AttitudeTrig,
     /// Road-frame rates along the reference.
     rates: crate::track::RoadRates,
 }
@@ -97,18 +97,14 @@ impl Station {
         let p = reference.line().at(s);
         let road = reference.road(s);
         let a = &road.attitude;
-        let trig = if reference.is_3d() {
-            [libm::sin(a.pitch), libm::cos(a.pitch), libm::sin(a.bank), libm::cos(a.bank)]
-        } else {
-            [0.0, 1.0, 0.0, 1.0]
-        };
+        let trig = if reference.is_3d() { a.trig() } else { crate::track::AttitudeTrig::FLAT };
         Station {
             t,
             lon: [s, s_dot, s_ddot],
             pos: p.pos,
             normal: p.normal(),
             kappa: [p.kappa, p.dkappa],
-            rates: a.rates(p.kappa),
+            rates: a.rates_with(&trig, p.kappa),
             road,
             trig,
         }
@@ -158,16 +154,8 @@ pub fn kinematics(station: &Station, lat: [f64; 3], vehicle: &Vehicle) -> Result
     let q_dot = -(dkappa * s_dot * n + kappa * n_dot);
     let ax = (q * s_dot * (q_dot * s_dot + q * s_ddot) + n_dot * n_ddot) / v;
     let ay = kappa_path * v * v;
-    // Apparent accelerations (see crate::dynamics) with the station's precomputed trig.
-    let [sm, cm, sp, cp] = station.trig;
-    let g = crate::vehicle::G_MPS2;
-    let r = &station.rates;
-    let vertical = g * cm * cp - (-r.x * sin_chi + r.y * cos_chi) * s_dot * v;
-    let apparent = crate::dynamics::Apparent {
-        ax: ax + vehicle.drag_decel(v) + g * (-sm * cos_chi + cm * sp * sin_chi),
-        ay: ay + g * (sm * sin_chi + cm * sp * cos_chi),
-        load: (vertical / g).max(crate::dynamics::MIN_LOAD_FACTOR),
-    };
+    let motion = crate::dynamics::Motion { v, s_dot, ax, ay, sin_chi, cos_chi };
+    let apparent = crate::dynamics::apparent(&motion, &station.trig, &station.rates, vehicle);
     Ok(PointKinematics {
         pos: station.pos + station.normal * n,
         v,

@@ -76,12 +76,46 @@ pub struct RoadRates {
     pub z: f64,
 }
 
+/// Sines and cosines of an attitude's pitch and bank, computed once and shared by every
+/// formula that needs them (the planner evaluates them for tens of thousands of points).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AttitudeTrig {
+    /// sin μ.
+    pub sin_pitch: f64,
+    /// cos μ.
+    pub cos_pitch: f64,
+    /// sin φ.
+    pub sin_bank: f64,
+    /// cos φ.
+    pub cos_bank: f64,
+}
+
+impl AttitudeTrig {
+    /// A flat road: no pitch, no bank.
+    pub const FLAT: AttitudeTrig =
+        AttitudeTrig { sin_pitch: 0.0, cos_pitch: 1.0, sin_bank: 0.0, cos_bank: 1.0 };
+}
+
 impl Attitude {
+    /// The sines and cosines of pitch and bank.
+    pub fn trig(&self) -> AttitudeTrig {
+        AttitudeTrig {
+            sin_pitch: libm::sin(self.pitch),
+            cos_pitch: libm::cos(self.pitch),
+            sin_bank: libm::sin(self.bank),
+            cos_bank: libm::cos(self.bank),
+        }
+    }
+
     /// Road-frame rates along a path with horizontal curvature `kappa` (1/m), after the
     /// Perantoni–Limebeer road model with yaw θ, pitch μ and roll φ.
     pub fn rates(&self, kappa: f64) -> RoadRates {
-        let (sm, cm) = (libm::sin(self.pitch), libm::cos(self.pitch));
-        let (sp, cp) = (libm::sin(self.bank), libm::cos(self.bank));
+        self.rates_with(&self.trig(), kappa)
+    }
+
+    /// [`Attitude::rates`] with this attitude's `trig` already at hand.
+    pub fn rates_with(&self, trig: &AttitudeTrig, kappa: f64) -> RoadRates {
+        let (sm, cm, sp, cp) = (trig.sin_pitch, trig.cos_pitch, trig.sin_bank, trig.cos_bank);
         RoadRates {
             x: self.dbank - sm * kappa,
             y: cp * self.dpitch + sp * cm * kappa,

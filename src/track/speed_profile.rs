@@ -13,7 +13,7 @@
 
 use crate::dynamics::{self, Motion};
 use crate::geometry::SmoothLoop;
-use crate::track::{Attitude, Track};
+use crate::track::{Attitude, AttitudeTrig, RoadRates, Track};
 use crate::vehicle::Vehicle;
 
 /// Bisection steps for a lateral cap (resolution v_max / 2^40).
@@ -94,18 +94,19 @@ pub fn samples_along(path: &SmoothLoop, track: &Track, step_m: f64) -> Vec<PathS
 /// The speed profile of `vehicle` along the closed path `samples`.
 pub fn compute(samples: &[PathSample], vehicle: &Vehicle) -> SpeedProfile {
     let n = samples.len();
-    let caps: Vec<f64> = samples.iter().map(|p| lateral_cap(p, vehicle)).collect();
+    let roads: Vec<Road> = samples.iter().map(Road::of).collect();
+    let caps: Vec<f64> = roads.iter().map(|r| lateral_cap(r, vehicle)).collect();
     let start = (0..n).fold(0, |best, i| if caps[i] < caps[best] { i } else { best });
     let mut forward = caps.clone();
     for k in 1..=n {
         let (j, i) = ((start + k - 1) % n, (start + k) % n);
-        let a = max_accel(&samples[j], forward[j], vehicle);
+        let a = max_accel(&roads[j], forward[j], vehicle);
         forward[i] = caps[i].min(libm::sqrt((forward[j] * forward[j] + 2.0 * a * samples[j].ds).max(0.0)));
     }
     let mut backward = caps.clone();
     for k in 1..=n {
         let (next, i) = ((start + n + 1 - k) % n, (start + n - k) % n);
-        let d = max_decel(&samples[i], backward[next], vehicle);
+        let d = max_decel(&roads[i], backward[next], vehicle);
         backward[i] = caps[i].min(libm::sqrt(backward[next] * backward[next] + 2.0 * d * samples[i].ds));
     }
     let v: Vec<f64> = (0..n).map(|i| forward[i].min(backward[i])).collect();
@@ -115,16 +116,31 @@ pub fn compute(samples: &[PathSample], vehicle: &Vehicle) -> SpeedProfile {
     SpeedProfile { s: samples.iter().map(|p| p.s).collect(), v, ax, length, lap_time_s }
 }
 
-/// Apparent lateral acceleration and load factor when driving `sample` at speed `v`.
-fn lateral_demand(sample: &PathSample, v: f64, vehicle: &Vehicle) -> dynamics::Apparent {
-    let rates = sample.attitude.rates(sample.kappa);
-    let motion = Motion { v, s_dot: v, ax: 0.0, ay: rates.z * v * v, chi: 0.0 };
-    dynamics::apparent(&motion, &sample.attitude, &rates, vehicle)
+/// What a sample's lateral demand depends on besides the speed, computed once per sample
+/// rather than at every step of the bisection and the passes.
+struct Road {
+    trig: AttitudeTrig,
+    rates: RoadRates,
 }
 
-fn lateral_cap(sample: &PathSample, vehicle: &Vehicle) -> f64 {
+impl Road {
+    fn of(sample: &PathSample) -> Road {
+        let trig = sample.attitude.trig();
+        Road { rates: sample.attitude.rates_with(&trig, sample.kappa), trig }
+    }
+
+    /// Apparent accelerations and load factor when driving along at speed `v` (no kinematic
+    /// longitudinal acceleration).
+    fn demand(&self, v: f64, vehicle: &Vehicle) -> dynamics::Apparent {
+        let ay = self.rates.z * v * v;
+        let motion = Motion { v, s_dot: v, ax: 0.0, ay, sin_chi: 0.0, cos_chi: 1.0 };
+        dynamics::apparent(&motion, &self.trig, &self.rates, vehicle)
+    }
+}
+
+fn lateral_cap(road: &Road, vehicle: &Vehicle) -> f64 {
     let fits = |v: f64| {
-        let a = lateral_demand(sample, v, vehicle);
+        let a = road.demand(v, vehicle);
         a.ay.abs() <= vehicle.tyre_limits(v, a.load).ay
     };
     let v_max = vehicle.v_max_mps;
@@ -141,8 +157,8 @@ fn lateral_cap(sample: &PathSample, vehicle: &Vehicle) -> f64 {
 
 /// Largest kinematic acceleration at speed `v` on `sample`, m/s² (negative when drag and
 /// slope exceed what the tyres and engine give).
-fn max_accel(sample: &PathSample, v: f64, vehicle: &Vehicle) -> f64 {
-    let a = lateral_demand(sample, v, vehicle);
+fn max_accel(road: &Road, v: f64, vehicle: &Vehicle) -> f64 {
+    let a = road.demand(v, vehicle);
     let tyre = vehicle.tyre_limits(v, a.load).ax_available(a.ay, true);
     let drive = tyre.min(vehicle.engine_ax(v));
     // a.ax is the apparent ã_x of zero kinematic acceleration: drag plus slope.
@@ -150,8 +166,8 @@ fn max_accel(sample: &PathSample, v: f64, vehicle: &Vehicle) -> f64 {
 }
 
 /// Largest kinematic deceleration (positive) at speed `v` on `sample`, m/s².
-fn max_decel(sample: &PathSample, v: f64, vehicle: &Vehicle) -> f64 {
-    let a = lateral_demand(sample, v, vehicle);
+fn max_decel(road: &Road, v: f64, vehicle: &Vehicle) -> f64 {
+    let a = road.demand(v, vehicle);
     let brake = vehicle.tyre_limits(v, a.load).ax_available(a.ay, false);
     (brake + a.ax).max(0.0)
 }
