@@ -126,6 +126,7 @@ export function setupClock(sandbox, render, $, onStep) {
       setPlaying(!playing);
     }
   });
+  // Paused, nothing moves: the controls redraw on their own changes, so frames draw nothing.
   const frame = (now) => {
     if (playing) {
       if (last !== null) carried += Math.min((now - last) / 1000, 0.25);
@@ -135,8 +136,8 @@ export function setupClock(sandbox, render, $, onStep) {
         carried -= STEP_S;
         onStep();
       }
+      render(carried / STEP_S);
     }
-    render(carried / STEP_S);
     requestAnimationFrame(frame);
   };
   requestAnimationFrame(frame);

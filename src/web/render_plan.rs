@@ -8,6 +8,10 @@ use crate::planner::{PLANNING_STEP_S, Plan};
 use crate::sim::SoloCar;
 use crate::view::ViewTransform;
 
+/// Colour steps of the fan: each step's candidates are stroked as one path, so a frame makes
+/// a few dozen canvas strokes instead of one per candidate.
+const COST_BUCKETS: usize = 24;
+
 /// Colour of a feasible candidate by its cost rank `t` in [0, 1]: green (cheapest) → red.
 fn cost_colour(t: f64) -> String {
     let t = t.clamp(0.0, 1.0);
@@ -15,9 +19,9 @@ fn cost_colour(t: f64) -> String {
     format!("rgba({:.0},{:.0},40,0.55)", r, g)
 }
 
-fn stroke_candidate(ctx: &CanvasRenderingContext2d, plan: &Plan, index: usize, view: &ViewTransform) {
+/// Adds candidate `index` to the current path.
+fn trace_candidate(ctx: &CanvasRenderingContext2d, plan: &Plan, index: usize, view: &ViewTransform) {
     let c = &plan.candidates;
-    ctx.begin_path();
     for k in 0..c.points {
         let p = view.to_px(DVec2::new(c.x[index * c.points + k], c.y[index * c.points + k]));
         if k == 0 {
@@ -26,7 +30,6 @@ fn stroke_candidate(ctx: &CanvasRenderingContext2d, plan: &Plan, index: usize, v
             ctx.line_to(p.x, p.y);
         }
     }
-    ctx.stroke();
 }
 
 /// Draws every feasible candidate coloured by its cost rank (and the infeasible ones in grey
@@ -42,23 +45,32 @@ pub fn fan(
     if show_infeasible {
         ctx.set_stroke_style_str("rgba(128,128,128,0.35)");
         ctx.set_line_width(dpr);
+        ctx.begin_path();
         for i in (0..c.count).filter(|&i| c.failure[i].is_some()) {
-            stroke_candidate(ctx, plan, i, view);
+            trace_candidate(ctx, plan, i, view);
         }
+        ctx.stroke();
     }
     let mut feasible: Vec<usize> = (0..c.count).filter(|&i| c.failure[i].is_none()).collect();
     // Rank, not raw cost: totals span many orders of magnitude between weight sets. The most
-    // expensive are drawn first so the cheap (green) ones stay visible on top.
+    // expensive bucket is drawn first so the cheap (green) ones stay visible on top.
     feasible.sort_by(|&a, &b| c.total[b].total_cmp(&c.total[a]).then(a.cmp(&b)));
-    let last = feasible.len().saturating_sub(1).max(1) as f64;
     ctx.set_line_width(1.2 * dpr);
-    for (rank, &i) in feasible.iter().enumerate() {
-        ctx.set_stroke_style_str(&cost_colour(1.0 - rank as f64 / last));
-        stroke_candidate(ctx, plan, i, view);
+    let per_bucket = feasible.len().div_ceil(COST_BUCKETS).max(1);
+    for (bucket, members) in feasible.chunks(per_bucket).enumerate() {
+        let rank = bucket as f64 / (feasible.len().div_ceil(per_bucket).max(2) - 1) as f64;
+        ctx.set_stroke_style_str(&cost_colour(1.0 - rank));
+        ctx.begin_path();
+        for &i in members {
+            trace_candidate(ctx, plan, i, view);
+        }
+        ctx.stroke();
     }
     ctx.set_stroke_style_str(if plan.fallback.is_some() { "#c026d3" } else { "#1d4ed8" });
     ctx.set_line_width(3.5 * dpr);
-    stroke_candidate(ctx, plan, plan.chosen, view);
+    ctx.begin_path();
+    trace_candidate(ctx, plan, plan.chosen, view);
+    ctx.stroke();
 }
 
 /// Draws the car as an oriented rectangle `fraction` of the way through its current step.
