@@ -43,7 +43,12 @@ impl ReferenceLine {
     /// The raceline of `track` for `vehicle` (cached or optimised) as the reference line.
     pub fn for_track(track: &Track, vehicle: &Vehicle) -> Result<ReferenceLine, String> {
         let (offsets, _) = reference::raceline_offsets(track, vehicle).map_err(|e| e.to_string())?;
-        Ok(ReferenceLine::along(reference::raceline_loop(track, &offsets), track, vehicle))
+        Ok(ReferenceLine::from_offsets(track, vehicle, &offsets))
+    }
+
+    /// The raceline through `offsets` (one per loaded point of `track`, m) as the reference line.
+    pub fn from_offsets(track: &Track, vehicle: &Vehicle, offsets: &[f64]) -> ReferenceLine {
+        ReferenceLine::along(reference::raceline_loop(track, offsets), track, vehicle)
     }
 
     /// `line` (a closed path on `track`) as the reference line.

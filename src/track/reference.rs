@@ -5,7 +5,7 @@ use glam::DVec2;
 
 use super::Track;
 use super::json::RacelineCache;
-use super::raceline::{self, RacelineError, RacelineOptions};
+use super::raceline::{self, Raceline, RacelineError, RacelineOptions};
 use crate::geometry::SmoothLoop;
 use crate::vehicle::Vehicle;
 
@@ -20,8 +20,15 @@ pub fn raceline_offsets(track: &Track, vehicle: &Vehicle) -> Result<(Vec<f64>, b
     {
         return Ok((cache.offset_m.clone(), true));
     }
+    let (offsets, _) = optimised_offsets(track, vehicle)?;
+    Ok((offsets, false))
+}
+
+/// The raceline optimised now (ignoring any cache) for `vehicle`, as offsets at every loaded
+/// point of `track` (m), with the optimiser's result for reporting.
+pub fn optimised_offsets(track: &Track, vehicle: &Vehicle) -> Result<(Vec<f64>, Raceline), RacelineError> {
     let line = raceline::min_curvature(track, vehicle.clearance_m(), &RacelineOptions::default())?;
-    Ok((track.line().input_s().iter().map(|&s| line.offset_at(s)).collect(), false))
+    Ok((track.line().input_s().iter().map(|&s| line.offset_at(s)).collect(), line))
 }
 
 /// The cache entry that stores `offsets` (one per loaded point) for `vehicle`.

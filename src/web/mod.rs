@@ -13,6 +13,7 @@ use glam::DVec2;
 use wasm_bindgen::prelude::*;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
+use crate::geometry::SmoothLoop;
 use crate::planner::{PlannerConfig, ReferenceLine, WeightSet};
 use crate::sim::SoloCar;
 use crate::track::speed_profile::{self, SpeedProfile};
@@ -96,12 +97,13 @@ impl Sandbox {
     #[wasm_bindgen(js_name = loadTrack)]
     pub fn load_track(&mut self, file: &str, text: &str) -> Result<(), JsError> {
         let track = Track::parse(file, text).map_err(|e| JsError::new(&e.to_string()))?;
-        let offsets =
-            reference::raceline_offsets(&track, &self.vehicle).map(|(o, _)| o).map_err(|e| e.to_string());
-        let raceline =
-            offsets.as_ref().map(|o| raceline_view(&track, &self.vehicle, o)).map_err(Clone::clone);
-        let car = offsets.ok().map(|o| {
-            let line = ReferenceLine::along(reference::raceline_loop(&track, &o), &track, &self.vehicle);
+        // One raceline loop serves both the drawing (full-limit speeds) and the planner.
+        let path = reference::raceline_offsets(&track, &self.vehicle)
+            .map(|(offsets, _)| reference::raceline_loop(&track, &offsets))
+            .map_err(|e| e.to_string());
+        let raceline = path.as_ref().map(|p| raceline_view(&track, &self.vehicle, p)).map_err(Clone::clone);
+        let car = path.ok().map(|p| {
+            let line = ReferenceLine::along(p, &track, &self.vehicle);
             SoloCar::new(line, self.vehicle.clone(), PlannerConfig::default(), self.weights, 0.0)
         });
         let edges = [track.left_edge(), track.right_edge()];
@@ -259,10 +261,9 @@ impl Sandbox {
     }
 }
 
-/// The raceline through `offsets` with the vehicle's speed profile on it.
-fn raceline_view(track: &Track, vehicle: &Vehicle, offsets: &[f64]) -> RacelineView {
-    let path = reference::raceline_loop(track, offsets);
-    let samples = speed_profile::samples_along(&path, track, PROFILE_STEP_M);
+/// The raceline `path` with the vehicle's speed profile on it.
+fn raceline_view(track: &Track, vehicle: &Vehicle, path: &SmoothLoop) -> RacelineView {
+    let samples = speed_profile::samples_along(path, track, PROFILE_STEP_M);
     let profile = speed_profile::compute(&samples, vehicle);
     let points = samples.iter().map(|p| path.position(p.s)).collect();
     RacelineView { points, profile }

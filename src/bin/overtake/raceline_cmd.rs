@@ -19,13 +19,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let vehicle = inputs::vehicle(&parsed, "raceline")?;
     let started = Instant::now();
     // Always optimise afresh: a stale cache in the input must not be copied forward.
-    let fresh = overtake::track::raceline::min_curvature(
-        &track,
-        vehicle.clearance_m(),
-        &overtake::track::raceline::RacelineOptions::default(),
-    )
-    .map_err(|e| Failure::usage(format!("raceline: {}: {e}", track.name())))?;
-    let offsets: Vec<f64> = track.line().input_s().iter().map(|&s| fresh.offset_at(s)).collect();
+    let (offsets, fresh) = reference::optimised_offsets(&track, &vehicle)
+        .map_err(|e| Failure::usage(format!("raceline: {}: {e}", track.name())))?;
     let path = reference::raceline_loop(&track, &offsets);
     let profile = speed_profile::compute(&speed_profile::samples_along(&path, &track, 2.0), &vehicle);
     track.set_raceline_cache(reference::cache_for(&vehicle, offsets));
