@@ -4,8 +4,6 @@
 
 mod common;
 
-use std::time::Instant;
-
 use glam::DVec2;
 use overtake::geometry::SmoothLoop;
 use overtake::track::raceline::{RacelineError, RacelineOptions, min_curvature};
@@ -71,9 +69,7 @@ fn every_reference_circuit_gets_a_feasible_raceline_with_less_curvature() {
     for path in &files {
         let track = Track::load(path).unwrap_or_else(|e| panic!("{e}"));
         let name = track.name().to_owned();
-        let started = Instant::now();
         let raceline = min_curvature(&track, CLEARANCE_M, &options).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let seconds = started.elapsed().as_secs_f64();
         let line = track.line();
         let points = raceline.points(&track);
         for (i, (&s, &n)) in raceline.s_m.iter().zip(&raceline.offset_m).enumerate() {
@@ -94,7 +90,7 @@ fn every_reference_circuit_gets_a_feasible_raceline_with_less_curvature() {
         let (l_centre, l_race) = (closed_length(&centre), closed_length(&points));
         println!(
             "{name:>14}: {} samples, {} iterations, curvature error {:.1e} 1/m, ∫κ² {e_centre:.4} -> {e_race:.4} 1/m, \
-             length {l_centre:.1} -> {l_race:.1} m, {seconds:.2} s",
+             length {l_centre:.1} -> {l_race:.1} m",
             points.len(),
             raceline.iterations,
             raceline.curvature_error_per_m
