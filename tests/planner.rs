@@ -169,6 +169,62 @@ fn the_relative_set_doubles_the_grid() {
 }
 
 #[wasm_bindgen_test(unsupported = test)]
+fn a_continuation_adds_the_previous_plans_speed_profile() {
+    let (_, vehicle, reference) = oval();
+    let (ego, _, config) = ego_and_opponent(&reference, 40.0, 1.0);
+    let first = planner::plan(&reference, &vehicle, &config, &ego, &[], &WeightSet::NR);
+    let start = first.state_at(PLANNING_STEP_S);
+    let continuation = first.continuation(PLANNING_STEP_S);
+    let next = planner::plan_continuing(
+        &reference,
+        &vehicle,
+        &config,
+        &start,
+        &[],
+        &WeightSet::NR,
+        Some(&continuation),
+    );
+    assert_eq!(next.candidates.count, 600 + 16);
+    // The last candidate is the previous chosen trajectory itself, 0.35 s on: the same points.
+    let last = next.candidates.count - 1;
+    assert_eq!((next.candidates.lon[last], next.candidates.lat[last]), (continuation.lon, continuation.lat));
+    for t in [0.0, 1.0, 2.65] {
+        let (a, b) = (next.candidates.lon[last].eval(t), first.candidates.lon[first.chosen].eval(t + 0.35));
+        let (c, d) = (next.candidates.lat[last].eval(t), first.candidates.lat[first.chosen].eval(t + 0.35));
+        for i in 0..3 {
+            assert!(
+                (a[i] - b[i]).abs() < 1e-9 && (c[i] - d[i]).abs() < 1e-9,
+                "t {t}: {a:?} {b:?} {c:?} {d:?}"
+            );
+        }
+    }
+    assert_eq!(next.candidates.lon[last].eval(0.0), [start.s, start.s_dot, start.s_ddot]);
+    // On a straight at a steady pace the previous plan stays feasible.
+    assert!(next.candidates.failure[last].is_none());
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn with_no_feasible_candidate_the_least_violating_one_is_flagged() {
+    let (_, vehicle, reference) = oval();
+    // Into the first turn 20 % faster than the raceline: no candidate stays inside the gg limit.
+    let s = reference.line().project(DVec2::new(460.0, 60.0), None).s;
+    let v = 1.2 * reference.road(s).v_ref;
+    let start = FrenetState { s, s_dot: v, ..FrenetState::default() };
+    let config = PlannerConfig::default();
+    let plan = planner::plan(&reference, &vehicle, &config, &start, &[], &WeightSet::NR);
+    assert_eq!(plan.feasible(), 0);
+    assert_eq!(plan.fallback, Some(planner::Fallback::LeastViolating));
+    let times = config.times();
+    let of = |c| planner::violation::of_candidate(&reference, &vehicle, &times, &plan.candidates, c);
+    let chosen = of(plan.chosen);
+    assert!(chosen.track_m == 0.0 && chosen.dynamic > 0.0 && chosen.dynamic < 0.5, "{chosen:?}");
+    for c in 0..plan.candidates.count {
+        let other = of(c);
+        assert!(other.track_m > 0.0 || other.dynamic >= chosen.dynamic, "candidate {c}: {other:?}");
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
 fn predictions_follow_constant_speed_or_the_opponents_own_plan() {
     let (_, vehicle, reference) = oval();
     let config = PlannerConfig::default();

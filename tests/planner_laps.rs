@@ -11,14 +11,6 @@ use overtake::vehicle::Vehicle;
 
 mod common;
 
-/// Circuits where NR, with the full 1200-candidate grid (the relative set on, as in the TUMRT
-/// planner), still leaves the track (open work in the planner issue): Norisring's 7-10 m
-/// hairpins, entered braking and turning at once, where no quartic speed profile of the grid
-/// stays inside the gg limit and the least-violating fallback runs wide. (With the 600-candidate
-/// grid alone, Sepang and Silverstone join the list.) The test fails if this list is wrong in
-/// either direction.
-const KNOWN_OFF_TRACK: [&str; 1] = ["Norisring"];
-
 #[test]
 fn nominal_racing_laps_every_reference_circuit_on_track() {
     let Some(paths) = common::reference_circuits() else { return };
@@ -48,7 +40,7 @@ fn nominal_racing_laps_every_reference_circuit_on_track() {
                 && lap.lap_time_s < 1.4 * reference.profile().lap_time_s
         );
     }
-    assert_eq!(off_track, KNOWN_OFF_TRACK, "circuits with off-track steps");
+    assert!(off_track.is_empty(), "circuits with off-track steps: {off_track:?}");
 }
 
 #[test]

@@ -68,7 +68,7 @@ impl TermCosts {
 /// Slack of the track-limits check, m: the room to the edges comes from projecting the
 /// reference line onto the centreline, good to about a centimetre, and the raceline itself runs
 /// exactly at the clearance at its apexes, where a candidate following it must not fail.
-const TRACK_LIMIT_SLACK_M: f64 = 0.02;
+pub(crate) const TRACK_LIMIT_SLACK_M: f64 = 0.02;
 
 /// Reference-line data at one time point of a longitudinal profile, shared by its group.
 pub struct Station {

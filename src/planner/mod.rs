@@ -12,6 +12,7 @@ mod polynomial;
 mod prediction;
 mod reference;
 mod sampling;
+pub mod violation;
 mod weights;
 
 pub use evaluate::{
@@ -154,8 +155,9 @@ pub struct Failure {
 /// Why the chosen trajectory is not a feasible candidate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Fallback {
-    /// No candidate passed every check; the least-violating one was taken: preferring those
-    /// that stay on the track, then the one feasible longest, then the cheapest.
+    /// No candidate passed every check; the least-violating one was taken: the one that stays
+    /// inside the track limits best, then the one with the smallest worst excess over a dynamic
+    /// limit, then the cheapest (see [`violation`]).
     LeastViolating,
 }
 
@@ -208,9 +210,38 @@ impl Plan {
     pub fn feasible(&self) -> usize {
         self.candidates.failure.iter().filter(|f| f.is_none()).count()
     }
+
+    /// The chosen trajectory from `elapsed` (s) on, for the next plan to start from (see
+    /// [`plan_continuing`]).
+    pub fn continuation(&self, elapsed: f64) -> Continuation {
+        let c = self.chosen;
+        let start = self.state_at(elapsed);
+        // Start exactly at the state the car is put in, so point 0 is that state to the bit.
+        let pin = |p: Polynomial, [x, v, a]: [f64; 3]| {
+            let mut q = p.shifted(elapsed);
+            q.c[0] = x;
+            q.c[1] = v;
+            q.c[2] = 0.5 * a;
+            q
+        };
+        Continuation {
+            lon: pin(self.candidates.lon[c], [start.s, start.s_dot, start.s_ddot]),
+            lat: pin(self.candidates.lat[c], [start.n, start.n_dot, start.n_ddot]),
+        }
+    }
 }
 
-/// Plans from `start` against `opponents` with `weights` (one full cycle).
+/// The rest of the previous plan's chosen trajectory, in time from the new plan's start.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Continuation {
+    /// s(t), m.
+    pub lon: Polynomial,
+    /// n(t), m.
+    pub lat: Polynomial,
+}
+
+/// Plans from `start` against `opponents` with `weights` (one full cycle), with no previous plan
+/// (the first step).
 pub fn plan(
     reference: &ReferenceLine,
     vehicle: &Vehicle,
@@ -219,8 +250,22 @@ pub fn plan(
     opponents: &[Prediction],
     weights: &WeightSet,
 ) -> Plan {
+    plan_continuing(reference, vehicle, config, start, opponents, weights, None)
+}
+
+/// Plans as [`plan`], adding the candidates that keep the `continuation`'s speed profile (the
+/// previous plan, consistent replanning): the grid plus `lateral_samples + 1` more.
+pub fn plan_continuing(
+    reference: &ReferenceLine,
+    vehicle: &Vehicle,
+    config: &PlannerConfig,
+    start: &FrenetState,
+    opponents: &[Prediction],
+    weights: &WeightSet,
+    continuation: Option<&Continuation>,
+) -> Plan {
     let times = config.times();
-    let ends = sampling::end_states(reference, vehicle, config, start);
+    let ends = sampling::end_states(reference, vehicle, config, start, continuation);
     let mut candidates = Candidates { points: times.len(), ..Candidates::default() };
     candidates.x.reserve(config.candidates() * times.len());
     candidates.y.reserve(config.candidates() * times.len());
@@ -236,35 +281,23 @@ pub fn plan(
             f64::INFINITY
         };
     }
-    let (chosen, fallback) = select(&candidates, weights);
+    let (chosen, fallback) = match cheapest_feasible(&candidates) {
+        Some(c) => (c, None),
+        None => (
+            violation::least_violating(reference, vehicle, &times, &candidates, weights),
+            Some(Fallback::LeastViolating),
+        ),
+    };
     Plan { chosen, fallback, candidates, weights: *weights }
 }
 
-/// The cheapest feasible candidate (lowest index on ties, for determinism), or the
-/// least-violating one when none is feasible.
-fn select(candidates: &Candidates, weights: &WeightSet) -> (usize, Option<Fallback>) {
+/// The cheapest feasible candidate (lowest index on ties, for determinism).
+fn cheapest_feasible(candidates: &Candidates) -> Option<usize> {
     let mut best: Option<usize> = None;
     for c in 0..candidates.count {
         if candidates.failure[c].is_none() && best.is_none_or(|b| candidates.total[c] < candidates.total[b]) {
             best = Some(c);
         }
     }
-    if let Some(b) = best {
-        return (b, None);
-    }
-    // Leaving the track is worse than exceeding a dynamic limit for a moment (a tracked plan can
-    // recover from the latter), so candidates that stay on the track rank first; then the one
-    // feasible for longest; then the cheapest.
-    let key = |c: usize| {
-        let failure = candidates.failure[c];
-        let on_track = failure.is_none_or(|f| f.check != Check::TrackLimits);
-        (on_track, failure.map_or(usize::MAX, |f| f.point), -candidates.terms[c].weighted(weights))
-    };
-    let mut pick = 0;
-    for c in 1..candidates.count {
-        if key(c) > key(pick) {
-            pick = c;
-        }
-    }
-    (pick, Some(Fallback::LeastViolating))
+    best
 }

@@ -42,6 +42,29 @@ impl Polynomial {
         [x, v, a]
     }
 
+    /// The same curve with time measured from `tau` (s): `p.shifted(tau).eval(t) == p.eval(t + tau)`
+    /// up to rounding (a Taylor shift of the coefficients).
+    pub fn shifted(&self, tau: f64) -> Polynomial {
+        let mut c = [0.0; 6];
+        // Binomial coefficients C(j, k) for j ≤ 5, row by row.
+        const BINOMIAL: [[f64; 6]; 6] = [
+            [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+            [1.0, 2.0, 1.0, 0.0, 0.0, 0.0],
+            [1.0, 3.0, 3.0, 1.0, 0.0, 0.0],
+            [1.0, 4.0, 6.0, 4.0, 1.0, 0.0],
+            [1.0, 5.0, 10.0, 10.0, 5.0, 1.0],
+        ];
+        for (k, ck) in c.iter_mut().enumerate() {
+            let mut power = 1.0;
+            for (row, &cj) in BINOMIAL.iter().zip(&self.c).skip(k) {
+                *ck += row[k] * cj * power;
+                power *= tau;
+            }
+        }
+        Polynomial { c }
+    }
+
     /// Third derivative (jerk) at `t`.
     pub fn jerk(&self, t: f64) -> f64 {
         6.0 * self.c[3] + t * (24.0 * self.c[4] + t * 60.0 * self.c[5])
@@ -84,6 +107,20 @@ mod tests {
         for (a, b) in r.c.iter().zip([0.5, 1.0, 0.1, -1.692593, 0.792593, -0.102469]) {
             assert!(close(*a, b, 1e-6), "{a} vs {b}");
         }
+    }
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn shifted_polynomial_continues_the_same_curve() {
+        let p = Polynomial::quintic(0.5, 1.0, 0.2, -2.0, 0.3, 0.1, 3.0);
+        let q = p.shifted(0.35);
+        for t in [0.0, 0.7, 1.9, 2.65, 3.0] {
+            let (a, b) = (q.eval(t), p.eval(t + 0.35));
+            for i in 0..3 {
+                assert!(close(a[i], b[i], 1e-12), "t {t}, derivative {i}: {} vs {}", a[i], b[i]);
+            }
+            assert!(close(q.jerk(t), p.jerk(t + 0.35), 1e-12));
+        }
+        assert_eq!(p.shifted(0.0), p);
     }
 
     #[wasm_bindgen_test(unsupported = test)]

@@ -1,7 +1,7 @@
 //! End-state sampling: end speeds × lateral end offsets, each set including the raceline's own
 //! value, and the polynomials that reach them.
 
-use super::{FrenetState, PlannerConfig, Polynomial, ReferenceLine};
+use super::{Continuation, FrenetState, PlannerConfig, Polynomial, ReferenceLine};
 use crate::vehicle::Vehicle;
 
 /// The relative set's end speeds run from this much below the raceline's speed at T, m/s…
@@ -25,12 +25,14 @@ fn linspace(lo: f64, hi: f64, count: usize) -> impl Iterator<Item = f64> {
     (0..count).map(move |k| lo + (hi - lo) * k as f64 / last)
 }
 
-/// The sampled end states from `start`, grouped by longitudinal profile.
+/// The sampled end states from `start`, grouped by longitudinal profile; with a `continuation`
+/// of the previous plan, one more group follows its speed profile.
 pub fn end_states(
     reference: &ReferenceLine,
     vehicle: &Vehicle,
     config: &PlannerConfig,
     start: &FrenetState,
+    continuation: Option<&Continuation>,
 ) -> Vec<Group> {
     let t = config.horizon_s;
     let v0 = start.s_dot.max(config.v_end_min_mps);
@@ -46,8 +48,7 @@ pub fn end_states(
                 .map(clamp),
         );
     }
-    let clearance = vehicle.clearance_m();
-    speeds
+    let mut groups: Vec<Group> = speeds
         .iter()
         .map(|&v_end| {
             // End acceleration: the raceline's where the candidate ends, scaled down for end speeds
@@ -57,34 +58,60 @@ pub fn end_states(
             let ref_end = reference.road(settle.eval(t)[0]);
             let a_end = ref_end.a_ref * (v_end / ref_end.v_ref.max(1.0)).clamp(0.0, 1.0);
             let lon = Polynomial::quartic(start.s, start.s_dot, start.s_ddot, v_end, a_end, t);
-            let s_end = lon.eval(t)[0];
-            let road = reference.road(s_end);
-            let (n_min, n_max) = (clearance - road.w_right, road.w_left - clearance);
-            let (slope_left, slope_right) = reference.room_slopes(s_end);
-            let kappa = reference.line().at(s_end).kappa;
-            let mut offsets: Vec<f64> = if n_min < n_max {
-                linspace(n_min, n_max, config.lateral_samples - 1).collect()
-            } else {
-                vec![0.0; config.lateral_samples - 1]
-            };
-            offsets.push(0.0);
-            let lat = offsets
-                .iter()
-                .map(|&n_end| {
-                    // End heading: the raceline's (dn/ds = 0) at n = 0, blending linearly into the
-                    // edge's own direction (from the smoothed room tables) at the edges.
-                    let edge_slope = if n_end >= 0.0 {
-                        if n_max > 0.0 { slope_left * n_end / n_max } else { 0.0 }
-                    } else if n_min < 0.0 {
-                        -slope_right * n_end / n_min
-                    } else {
-                        0.0
-                    };
-                    let n_dot_end = v_end * edge_slope * (1.0 - kappa * n_end);
-                    Polynomial::quintic(start.n, start.n_dot, start.n_ddot, n_end, n_dot_end, 0.0, t)
-                })
-                .collect();
+            let lat = lateral_set(reference, vehicle, config, start, &lon, v_end);
             Group { lon, lat }
+        })
+        .collect();
+    if let Some(previous) = continuation {
+        // The previous plan's own speed profile, with the same lateral ends plus its own lateral
+        // motion: without it, a car braking at the limit into a corner can find that no sampled
+        // quartic (different end speed and acceleration, hence a different jerk) stays inside the
+        // gg limit, although the profile it is following still does.
+        let v_end = previous.lon.eval(t)[1].max(config.v_end_min_mps);
+        let mut lat = lateral_set(reference, vehicle, config, start, &previous.lon, v_end);
+        lat.push(previous.lat);
+        groups.push(Group { lon: previous.lon, lat });
+    }
+    groups
+}
+
+/// The lateral candidates of the longitudinal profile `lon` (end speed `v_end`, m/s): end
+/// offsets spread across the clearance where `lon` ends, plus the raceline's own (n = 0).
+fn lateral_set(
+    reference: &ReferenceLine,
+    vehicle: &Vehicle,
+    config: &PlannerConfig,
+    start: &FrenetState,
+    lon: &Polynomial,
+    v_end: f64,
+) -> Vec<Polynomial> {
+    let t = config.horizon_s;
+    let clearance = vehicle.clearance_m();
+    let s_end = lon.eval(t)[0];
+    let road = reference.road(s_end);
+    let (n_min, n_max) = (clearance - road.w_right, road.w_left - clearance);
+    let (slope_left, slope_right) = reference.room_slopes(s_end);
+    let kappa = reference.line().at(s_end).kappa;
+    let mut offsets: Vec<f64> = if n_min < n_max {
+        linspace(n_min, n_max, config.lateral_samples - 1).collect()
+    } else {
+        vec![0.0; config.lateral_samples - 1]
+    };
+    offsets.push(0.0);
+    offsets
+        .iter()
+        .map(|&n_end| {
+            // End heading: the raceline's (dn/ds = 0) at n = 0, blending linearly into the edge's
+            // own direction (from the smoothed room tables) at the edges.
+            let edge_slope = if n_end >= 0.0 {
+                if n_max > 0.0 { slope_left * n_end / n_max } else { 0.0 }
+            } else if n_min < 0.0 {
+                -slope_right * n_end / n_min
+            } else {
+                0.0
+            };
+            let n_dot_end = v_end * edge_slope * (1.0 - kappa * n_end);
+            Polynomial::quintic(start.n, start.n_dot, start.n_ddot, n_end, n_dot_end, 0.0, t)
         })
         .collect()
 }

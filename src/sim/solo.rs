@@ -19,6 +19,8 @@ pub struct SoloCar {
     pub state: FrenetState,
     /// The plan made from `state`.
     pub plan: Plan,
+    /// The previous plan's trajectory from `state` on (none before the first step).
+    pub continuation: Option<planner::Continuation>,
     /// Steps advanced so far.
     pub steps: usize,
 }
@@ -34,18 +36,26 @@ impl SoloCar {
     ) -> SoloCar {
         let state = FrenetState { s, s_dot: reference.road(s).v_ref, ..FrenetState::default() };
         let plan = planner::plan(&reference, &vehicle, &config, &state, &[], &weights);
-        SoloCar { reference, vehicle, config, weights, state, plan, steps: 0 }
+        SoloCar { reference, vehicle, config, weights, state, plan, continuation: None, steps: 0 }
     }
 
     /// Plans the current step again (after a weight change).
     pub fn replan(&mut self) {
-        self.plan =
-            planner::plan(&self.reference, &self.vehicle, &self.config, &self.state, &[], &self.weights);
+        self.plan = planner::plan_continuing(
+            &self.reference,
+            &self.vehicle,
+            &self.config,
+            &self.state,
+            &[],
+            &self.weights,
+            self.continuation.as_ref(),
+        );
     }
 
     /// Moves 0.35 s along the current plan and plans the next step.
     pub fn advance(&mut self) {
         self.state = self.plan.state_at(PLANNING_STEP_S);
+        self.continuation = Some(self.plan.continuation(PLANNING_STEP_S));
         self.steps += 1;
         self.replan();
     }

@@ -1,0 +1,86 @@
+//! How badly an infeasible candidate violates the hard checks, for choosing the fallback when
+//! no candidate passes them all. The fast evaluation stops at a candidate's first failed check;
+//! this slow path, run only on such steps, measures every point.
+//!
+//! The least-violating candidate is the one whose footprint stays inside the track (excess
+//! beyond the clearance, m, smallest first), then the one with the smallest worst relative
+//! excess over any dynamic limit (curvature, speed, engine, gg), then the cheapest. Ranking by
+//! magnitude rather than by how long a candidate stays feasible keeps a car that is a hair over
+//! the gg limit on the trajectory it was following, instead of picking one that is feasible for
+//! longer and then far over the limit.
+
+use super::evaluate::TRACK_LIMIT_SLACK_M;
+use super::{Candidates, ReferenceLine, Station, WeightSet, kinematics, recovery_band, utilisation};
+use crate::vehicle::Vehicle;
+
+/// The worst violations of one candidate over its points (point 0, the fixed start, excluded).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Violation {
+    /// Largest distance beyond the track limits with the car's clearance (after any recovery
+    /// band), m; 0 when inside everywhere.
+    pub track_m: f64,
+    /// Largest relative excess over a dynamic limit: |κ|/κ_max − 1, v/v_max − 1,
+    /// (ã_x − a_x,eng)/a_x,eng, u − 1; 0 when within all, infinite where the Frenet frame breaks
+    /// down (no progress, or past the centre of curvature).
+    pub dynamic: f64,
+}
+
+/// The violations of candidate `c` of `candidates`, planned on `reference` at `times` (s).
+pub fn of_candidate(
+    reference: &ReferenceLine,
+    vehicle: &Vehicle,
+    times: &[f64],
+    candidates: &Candidates,
+    c: usize,
+) -> Violation {
+    let (lon, lat) = (&candidates.lon[c], &candidates.lat[c]);
+    let horizon = times[times.len() - 1];
+    let clearance = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M;
+    let excess = |n: f64, st: &Station| {
+        (n - (st.road.w_left - clearance)).max(clearance - st.road.w_right - n).max(0.0)
+    };
+    let start_excess = excess(lat.eval(0.0)[0], &Station::new(reference, lon, 0.0));
+    let mut worst = Violation::default();
+    for &t in &times[1..] {
+        let st = Station::new(reference, lon, t);
+        let state = lat.eval(t);
+        let track = excess(state[0], &st) - recovery_band(start_excess, t, horizon);
+        worst.track_m = worst.track_m.max(track);
+        let Ok(point) = kinematics(&st, state, vehicle) else {
+            worst.dynamic = f64::INFINITY;
+            continue;
+        };
+        let engine = vehicle.engine_ax(point.v);
+        let relative = [
+            point.kappa.abs() / vehicle.kappa_max_per_m - 1.0,
+            point.v / vehicle.v_max_mps - 1.0,
+            (point.apparent.ax - engine) / engine.max(1e-3),
+            utilisation(&point, vehicle) - 1.0,
+        ];
+        worst.dynamic = relative.iter().fold(worst.dynamic, |w, &r| w.max(r));
+    }
+    worst
+}
+
+/// The least-violating candidate (lowest index on ties, for determinism).
+pub fn least_violating(
+    reference: &ReferenceLine,
+    vehicle: &Vehicle,
+    times: &[f64],
+    candidates: &Candidates,
+    weights: &WeightSet,
+) -> usize {
+    let key = |c: usize| {
+        let v = of_candidate(reference, vehicle, times, candidates, c);
+        (v.track_m, v.dynamic, candidates.terms[c].weighted(weights))
+    };
+    let mut pick = 0;
+    let mut best = key(0);
+    for c in 1..candidates.count {
+        let k = key(c);
+        if k.partial_cmp(&best) == Some(std::cmp::Ordering::Less) {
+            (pick, best) = (c, k);
+        }
+    }
+    pick
+}
