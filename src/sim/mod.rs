@@ -1,7 +1,9 @@
-//! The simulator. So far: one car driving laps alone with perfect tracking of its plans.
+//! The simulator: cars on a track, advanced 0.35 s per step along their plans (perfect tracking).
 
 mod lap;
+pub mod scenario;
 mod solo;
 
 pub use lap::{LapResult, drive_lap};
+pub use scenario::{EgoStart, Mode, OpponentKind, OpponentStart, Scenario};
 pub use solo::SoloCar;
