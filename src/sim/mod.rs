@@ -1,9 +1,24 @@
 //! The simulator: cars on a track, advanced 0.35 s per step along their plans (perfect tracking).
 
+pub mod campaign;
+mod car;
+pub mod collision;
+mod digest;
 mod lap;
+mod metrics;
 pub mod scenario;
+mod setup;
 mod solo;
+mod world;
 
+pub use car::{Car, PredictionKind, Role};
+pub use digest::Digest;
 pub use lap::{LapResult, drive_lap};
+pub use metrics::Metrics;
 pub use scenario::{EgoStart, Mode, OpponentKind, OpponentStart, Scenario};
+pub use setup::{OPPONENT_ACCELERATION_SHARE, Setup};
 pub use solo::SoloCar;
+pub use world::{
+    End, Event, EventKind, MAX_STEPS, MAX_SUB_STEP_S, OVERTAKE_AHEAD_M, RESPAWN_AHEAD_M, RESPAWN_GAP_RANGE_M,
+    RESPAWN_OFFSET_RANGE_M, World,
+};

@@ -26,7 +26,8 @@ pub const MAX_START_S_M: f64 = 100_000.0;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum OpponentKind {
-    /// Non-reactive: follows the raceline at its own speed profile and ignores the ego.
+    /// Non-reactive: the NR planner alone, following the raceline and its speed profile; it
+    /// ignores the ego.
     Raceline,
     /// Reactive: the NR planner, with the ego as its opponent.
     Reactive,

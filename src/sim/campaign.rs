@@ -1,0 +1,186 @@
+//! The evaluation campaign of the paper's Table I: N scenarios per track with starts spread over
+//! the lap and gaps and offsets drawn from a seed, run for each mode against one opponent kind,
+//! in parallel, with results that do not depend on the thread count.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use serde::Serialize;
+
+use super::scenario::{EgoStart, Mode, OpponentKind, OpponentStart, Scenario};
+use super::{Metrics, Setup, World};
+use crate::rng::Rng;
+
+/// The paper's number of scenarios per campaign.
+pub const DEFAULT_SCENARIOS: usize = 260;
+/// Start gap of the opponent ahead of the ego, m (uniform).
+pub const GAP_RANGE_M: (f64, f64) = (20.0, 80.0);
+/// Start lateral offset of the opponent from the raceline, m (uniform, within the room).
+pub const OFFSET_RANGE_M: (f64, f64) = (-2.0, 2.0);
+
+/// What to run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CampaignSpec {
+    /// Scenarios per mode.
+    pub scenarios: usize,
+    /// Seed of the scenario draws.
+    pub seed: u64,
+    /// The opponent kind.
+    pub opponent: OpponentKind,
+    /// The ego modes, one table row each.
+    pub modes: Vec<Mode>,
+    /// Worker threads (1: run on the calling thread).
+    pub threads: usize,
+}
+
+/// One row of the paper's Table I.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Row {
+    /// Ego mode name.
+    pub mode: String,
+    /// Scenarios run.
+    pub scenarios: usize,
+    /// Scenarios that ended in a collision.
+    pub collisions: usize,
+    /// Share of scenarios with a collision, % (0-100).
+    pub collision_rate: f64,
+    /// Mean duration of the completed overtakes, s (`null` with none).
+    pub mean_overtake_time_s: Option<f64>,
+    /// Completed overtakes per scenario (each one lap long).
+    pub overtakes_per_lap: f64,
+    /// Completed overtakes in all.
+    pub overtakes: usize,
+    /// Ego steps without a feasible candidate, summed over the scenarios.
+    pub fallback_steps: usize,
+    /// Ego steps with the footprint off the track, summed.
+    pub off_track_steps: usize,
+    /// Mean time of the scenarios that covered their lap, s.
+    pub mean_lap_time_s: Option<f64>,
+}
+
+/// The `index`-th scenario of a campaign of `count` on `setup`'s track: the ego on the raceline
+/// at s = index·L/count and its target speed; one opponent ahead at a gap and offset drawn from
+/// stream `index` of `seed`; respawn on; one lap.
+pub fn scenario(setup: &Setup, track_id: &str, spec: &CampaignSpec, mode: Mode, index: usize) -> Scenario {
+    let length = setup.ego_reference.length();
+    let mut rng = Rng::stream(spec.seed, index as u64);
+    let s = length * index as f64 / spec.scenarios.max(1) as f64;
+    let gap = rng.uniform(GAP_RANGE_M.0, GAP_RANGE_M.1);
+    let road = setup.opponent_reference.road(s + gap);
+    let clearance = setup.opponent_vehicle.clearance_m();
+    let (lo, hi) = (clearance - road.w_right, road.w_left - clearance);
+    let n = rng.uniform(OFFSET_RANGE_M.0, OFFSET_RANGE_M.1);
+    let n = if lo < hi { n.clamp(lo, hi) } else { 0.0 };
+    Scenario {
+        track: track_id.to_owned(),
+        seed: rng.next_u64(),
+        ego: EgoStart { s_m: s, n_m: 0.0, v_mps: None },
+        mode,
+        opponents: vec![OpponentStart { kind: spec.opponent, gap_m: gap, n_m: n, v_mps: None }],
+        respawn: true,
+        distance_m: None,
+    }
+}
+
+/// Runs the campaign: the metrics of every scenario, mode-major (`[mode][index]`).
+pub fn run(setup: &Arc<Setup>, track_id: &str, spec: &CampaignSpec) -> Result<Vec<Vec<Metrics>>, String> {
+    let jobs: Vec<Scenario> = spec
+        .modes
+        .iter()
+        .flat_map(|&mode| (0..spec.scenarios).map(move |i| (mode, i)))
+        .map(|(mode, i)| scenario(setup, track_id, spec, mode, i))
+        .collect();
+    let run_one = |sc: &Scenario| -> Result<Metrics, String> {
+        let mut world = World::new(Arc::clone(setup), sc)?;
+        world.run();
+        Ok(world.metrics)
+    };
+    let results: Vec<Result<Metrics, String>> = if spec.threads <= 1 {
+        jobs.iter().map(run_one).collect()
+    } else {
+        // Workers take the next job from a shared counter and return (index, result); the
+        // results are put back in job order, so the thread count cannot change them.
+        let next = AtomicUsize::new(0);
+        let mut indexed: Vec<(usize, Result<Metrics, String>)> = std::thread::scope(|scope| {
+            let workers: Vec<_> = (0..spec.threads)
+                .map(|_| {
+                    scope.spawn(|| {
+                        let mut done = Vec::new();
+                        loop {
+                            let i = next.fetch_add(1, Ordering::Relaxed);
+                            let Some(job) = jobs.get(i) else { break };
+                            done.push((i, run_one(job)));
+                        }
+                        done
+                    })
+                })
+                .collect();
+            workers.into_iter().flat_map(|w| w.join().unwrap_or_default()).collect()
+        });
+        indexed.sort_by_key(|(i, _)| *i);
+        if indexed.len() != jobs.len() {
+            return Err("campaign: a worker thread stopped early".to_owned());
+        }
+        indexed.into_iter().map(|(_, r)| r).collect()
+    };
+    let mut metrics = results.into_iter().collect::<Result<Vec<Metrics>, String>>()?.into_iter();
+    Ok(spec.modes.iter().map(|_| metrics.by_ref().take(spec.scenarios).collect()).collect())
+}
+
+/// The table row of one mode's scenario metrics.
+pub fn row(mode: &Mode, metrics: &[Metrics]) -> Row {
+    let scenarios = metrics.len();
+    let collisions = metrics.iter().filter(|m| m.collision).count();
+    let times: Vec<f64> = metrics.iter().flat_map(|m| m.overtake_times_s.iter().copied()).collect();
+    let laps: Vec<f64> = metrics.iter().filter_map(|m| m.lap_time_s).collect();
+    let mean = |x: &[f64]| (!x.is_empty()).then(|| x.iter().sum::<f64>() / x.len() as f64);
+    Row {
+        mode: mode.name().to_owned(),
+        scenarios,
+        collisions,
+        collision_rate: if scenarios == 0 { 0.0 } else { 100.0 * collisions as f64 / scenarios as f64 },
+        mean_overtake_time_s: mean(&times),
+        overtakes_per_lap: if scenarios == 0 { 0.0 } else { times.len() as f64 / scenarios as f64 },
+        overtakes: times.len(),
+        fallback_steps: metrics.iter().map(|m| m.fallback_steps).sum(),
+        off_track_steps: metrics.iter().map(|m| m.off_track_steps).sum(),
+        mean_lap_time_s: mean(&laps),
+    }
+}
+
+/// The rows as the paper's Table I: configuration, collision %, time, overtakes per lap (plus
+/// our fallback and off-track counts).
+pub fn table(opponent: OpponentKind, rows: &[Row]) -> String {
+    let title = match opponent {
+        OpponentKind::Raceline => "Opponent: Non-reactive Raceline Follower",
+        OpponentKind::Reactive => "Opponent: Reactive NR Planner",
+    };
+    let mut out = format!("{title}\n");
+    out += "| Configuration | Collision [%] | Time [s] | Overtakes/Lap | Scenarios | Fallback steps | Off-track steps |\n";
+    out += "|---|---|---|---|---|---|---|\n";
+    for r in rows {
+        let time = r.mean_overtake_time_s.map_or("-".to_owned(), |t| format!("{t:.1}"));
+        out += &format!(
+            "| {} | {:.1} | {} | {:.2} | {} | {} | {} |\n",
+            mode_label(&r.mode),
+            r.collision_rate,
+            time,
+            r.overtakes_per_lap,
+            r.scenarios,
+            r.fallback_steps,
+            r.off_track_steps
+        );
+    }
+    out
+}
+
+/// The paper's name of a mode.
+fn mode_label(name: &str) -> &str {
+    match name {
+        "nr" => "Nominal Racing",
+        "ag" => "Aggressive",
+        "cd" => "Close Driving",
+        "custom" => "Custom weights",
+        other => other,
+    }
+}

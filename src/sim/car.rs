@@ -1,0 +1,157 @@
+//! One car of the world: its role, its state, and how it moves through a step.
+
+use super::collision::Footprint;
+use super::scenario::OpponentKind;
+use super::setup::Setup;
+use crate::planner::{self, Continuation, FrenetState, Plan, Prediction, ReferenceLine, WeightSet};
+use crate::vehicle::Vehicle;
+
+/// How planning cars predict the others.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PredictionKind {
+    /// Constant speed along the current lateral offset.
+    ConstantSpeed,
+    /// The rest of the other car's last plan, extrapolated by its polynomials past that plan's
+    /// horizon (the paper's "fixed future path" of an opponent).
+    LastPlan,
+}
+
+/// What a car is in the scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// The car under test.
+    Ego,
+    /// An opponent of the given kind.
+    Opponent(OpponentKind),
+}
+
+/// A car in the world.
+#[derive(Clone, Debug)]
+pub struct Car {
+    /// Unique within a run: 0 is the ego, opponents count up in order of appearance.
+    pub id: u32,
+    /// Ego or opponent.
+    pub role: Role,
+    /// State at the start of the current step (Frenet frame of the ego's reference line, whose
+    /// geometry every car shares).
+    pub state: FrenetState,
+    /// The plan made from `state` (planning cars only).
+    pub plan: Option<Plan>,
+    /// The previous plan's rest from `state` on.
+    pub continuation: Option<Continuation>,
+    /// Weights it plans with.
+    pub weights: WeightSet,
+    /// Whether it plans against the other cars (the ego and reactive opponents) or ignores them
+    /// (non-reactive opponents: they follow the raceline and speed profile alone).
+    pub reactive: bool,
+    /// When it appeared, s.
+    pub spawned_at_s: f64,
+    /// Whether the ego has got 15 m ahead of it.
+    pub overtaken: bool,
+    /// Footprint length, m.
+    pub length_m: f64,
+    /// Footprint width, m.
+    pub width_m: f64,
+}
+
+impl Car {
+    /// A car with `vehicle`'s footprint in `state`, planning with `weights`.
+    pub fn new(
+        id: u32,
+        role: Role,
+        vehicle: &Vehicle,
+        state: FrenetState,
+        weights: WeightSet,
+        spawned_at_s: f64,
+    ) -> Car {
+        Car {
+            id,
+            role,
+            state,
+            plan: None,
+            continuation: None,
+            weights,
+            reactive: role != Role::Opponent(OpponentKind::Raceline),
+            spawned_at_s,
+            overtaken: false,
+            length_m: vehicle.length_m,
+            width_m: vehicle.width_m,
+        }
+    }
+
+    /// Its reference line (the ego's, or the same geometry with the opponent's speed profile).
+    pub fn reference<'a>(&self, setup: &'a Setup) -> &'a ReferenceLine {
+        match self.role {
+            Role::Ego => &setup.ego_reference,
+            Role::Opponent(_) => &setup.opponent_reference,
+        }
+    }
+
+    /// Its vehicle model.
+    pub fn vehicle<'a>(&self, setup: &'a Setup) -> &'a Vehicle {
+        match self.role {
+            Role::Ego => &setup.ego_vehicle,
+            Role::Opponent(_) => &setup.opponent_vehicle,
+        }
+    }
+
+    /// Its states at times `times` (s) into the current step, along its plan (extrapolated by
+    /// the polynomials past the plan's horizon).
+    pub fn states_at(&self, times: &[f64]) -> Vec<FrenetState> {
+        match &self.plan {
+            Some(plan) => times.iter().map(|&t| plan.state_at(t)).collect(),
+            None => vec![self.state; times.len()],
+        }
+    }
+
+    /// How another car predicts it over `times` (s from now).
+    pub fn prediction(&self, times: &[f64], kind: PredictionKind) -> Prediction {
+        match (kind, &self.continuation) {
+            (PredictionKind::LastPlan, Some(c)) => {
+                let states: Vec<FrenetState> = times
+                    .iter()
+                    .map(|&t| {
+                        let ([s, s_dot, s_ddot], [n, n_dot, n_ddot]) = (c.lon.eval(t), c.lat.eval(t));
+                        FrenetState { s, s_dot, s_ddot, n, n_dot, n_ddot }
+                    })
+                    .collect();
+                Prediction::from_states(&states, self.length_m, self.width_m)
+            }
+            // Before its first step a car has no last plan yet.
+            _ => Prediction::constant_speed(&self.state, times, self.length_m, self.width_m),
+        }
+    }
+
+    /// Its footprint in `state`.
+    pub fn footprint(&self, setup: &Setup, state: &FrenetState) -> Footprint {
+        Footprint::of(self.reference(setup), state, self.length_m, self.width_m)
+    }
+
+    /// Radius of the circle holding its footprint, m.
+    pub fn radius(&self) -> f64 {
+        libm::hypot(0.5 * self.length_m, 0.5 * self.width_m)
+    }
+
+    /// Plans the current step against `predictions` (ignored by a non-reactive car).
+    pub fn replan(&mut self, setup: &Setup, predictions: &[Prediction]) {
+        let predictions = if self.reactive { predictions } else { &[] };
+        self.plan = Some(planner::plan_continuing(
+            self.reference(setup),
+            self.vehicle(setup),
+            &setup.config,
+            &self.state,
+            predictions,
+            &self.weights,
+            self.continuation.as_ref(),
+        ));
+    }
+
+    /// Moves `dt` s along its plan.
+    pub fn advance(&mut self, dt: f64) {
+        if let Some(plan) = &self.plan {
+            self.continuation = Some(plan.continuation(dt));
+            self.state = plan.state_at(dt);
+        }
+    }
+}

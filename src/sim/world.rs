@@ -1,0 +1,429 @@
+//! The multi-car world of the paper's Section III: an ego and opponents on a track. One step is
+//! 0.35 s: every car has planned from its own state, then all advance 0.35 s along their chosen
+//! trajectories (perfect tracking), checked for contact and track limits at sub-steps of at most
+//! 0.05 s, and plan again.
+
+use std::sync::Arc;
+
+use super::car::{Car, Role};
+use super::collision::{Footprint, off_track_excess};
+use super::digest::Digest;
+use super::metrics::Metrics;
+use super::scenario::{OpponentKind, OpponentStart, Scenario};
+use super::setup::Setup;
+use crate::planner::{FrenetState, PLANNING_STEP_S, Prediction, WeightSet};
+use crate::rng::Rng;
+
+/// Longest interval between two contact checks, s.
+pub const MAX_SUB_STEP_S: f64 = 0.05;
+/// Largest relative displacement of two nearby cars between contact checks, m: well under a
+/// car's width, so no contact can be stepped over.
+const MAX_RELATIVE_DISPLACEMENT_M: f64 = 0.5;
+/// The ego is past an opponent once this far ahead of it, m (the paper's overtake completion).
+pub const OVERTAKE_AHEAD_M: f64 = 15.0;
+/// A new opponent appears once the ego is this far ahead of the current one, m.
+pub const RESPAWN_AHEAD_M: f64 = 100.0;
+/// Where a respawned opponent appears ahead of the ego, m (drawn from the scenario's seed).
+pub const RESPAWN_GAP_RANGE_M: (f64, f64) = (30.0, 80.0);
+/// Its lateral offset from the raceline, m (drawn from the seed; clamped to the room).
+pub const RESPAWN_OFFSET_RANGE_M: (f64, f64) = (-1.5, 1.5);
+/// A scenario still running after this many steps ends (a car that stopped).
+pub const MAX_STEPS: usize = 4000;
+
+/// Something that happened between two steps.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Event {
+    /// Simulated time, s.
+    pub time_s: f64,
+    /// What happened.
+    pub kind: EventKind,
+}
+
+/// The kinds of [`Event`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum EventKind {
+    /// Two footprints overlapped: the cars' ids and centres (m).
+    Collision {
+        /// The two cars.
+        cars: [u32; 2],
+        /// Their centres at contact, m.
+        positions: [[f64; 2]; 2],
+    },
+    /// A footprint left the track (first sub-step of a step on which it was outside).
+    OffTrack {
+        /// The car.
+        car: u32,
+        /// Its centre, m.
+        position: [f64; 2],
+        /// How far beyond the edge, m.
+        excess_m: f64,
+    },
+    /// The ego got 15 m ahead of an opponent.
+    Overtake {
+        /// The opponent.
+        car: u32,
+        /// Seconds since the scenario start or the opponent's spawn.
+        duration_s: f64,
+    },
+    /// A new opponent appeared ahead.
+    Spawn {
+        /// The new car.
+        car: u32,
+    },
+}
+
+/// Why a scenario ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum End {
+    /// The ego covered the scenario's distance.
+    Distance,
+    /// Two cars touched.
+    Collision,
+    /// [`MAX_STEPS`] passed.
+    StepLimit,
+}
+
+/// The world: cars, time, what happened, and the running metrics and digest.
+#[derive(Clone, Debug)]
+pub struct World {
+    setup: Arc<Setup>,
+    scenario: Scenario,
+    /// The cars; `cars[0]` is the ego.
+    pub cars: Vec<Car>,
+    /// Steps taken.
+    pub step: usize,
+    /// Everything that happened so far.
+    pub events: Vec<Event>,
+    /// The ego's metrics so far.
+    pub metrics: Metrics,
+    /// Set once the scenario is over.
+    pub end: Option<End>,
+    rng: Rng,
+    digest: Digest,
+    next_id: u32,
+    distance_m: f64,
+    ego_start_s: f64,
+}
+
+impl World {
+    /// The world of `scenario` on `setup`'s track, with every car planned once. Errors name the
+    /// scenario field (a start outside the track's room, a speed above the car's maximum).
+    pub fn new(setup: Arc<Setup>, scenario: &Scenario) -> Result<World, String> {
+        scenario.validate()?;
+        let reference = &setup.ego_reference;
+        let length = reference.length();
+        let ego_s = scenario.ego.s_m;
+        if ego_s >= length {
+            return Err(format!("ego.s_m is {ego_s}, must be below the lap length {length:.1} m"));
+        }
+        let ego_state = start_state(&setup, Role::Ego, ego_s, scenario.ego.n_m, scenario.ego.v_mps, "ego")?;
+        let mut world = World {
+            cars: vec![Car::new(0, Role::Ego, &setup.ego_vehicle, ego_state, scenario.mode.weights(), 0.0)],
+            scenario: scenario.clone(),
+            step: 0,
+            events: Vec::new(),
+            metrics: Metrics::default(),
+            end: None,
+            rng: Rng::new(scenario.seed),
+            digest: Digest::new(),
+            next_id: 1,
+            distance_m: scenario.distance_m.unwrap_or(length),
+            ego_start_s: ego_s,
+            setup,
+        };
+        for (i, o) in scenario.opponents.iter().enumerate() {
+            world.add_opponent(o, &format!("opponents[{i}]"))?;
+        }
+        world.replan_all();
+        world.hash_state();
+        Ok(world)
+    }
+
+    /// The shared track, vehicles and reference lines.
+    pub fn setup(&self) -> &Arc<Setup> {
+        &self.setup
+    }
+
+    /// The scenario this world runs.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// Simulated time, s.
+    pub fn time_s(&self) -> f64 {
+        self.step as f64 * PLANNING_STEP_S
+    }
+
+    /// The digest of the state trace so far (16 hex digits).
+    pub fn digest(&self) -> String {
+        self.digest.hex()
+    }
+
+    /// The ego.
+    pub fn ego(&self) -> &Car {
+        &self.cars[0]
+    }
+
+    /// Distance the ego has covered, m.
+    pub fn ego_progress_m(&self) -> f64 {
+        self.cars[0].state.s - self.ego_start_s
+    }
+
+    /// The scenario's distance, m.
+    pub fn distance_m(&self) -> f64 {
+        self.distance_m
+    }
+
+    /// Uses `weights` for the ego from now on and plans its current step again.
+    pub fn set_ego_weights(&mut self, weights: WeightSet) {
+        self.cars[0].weights = weights;
+        let predictions = self.predictions_for(0);
+        let setup = Arc::clone(&self.setup);
+        self.cars[0].replan(&setup, &predictions);
+    }
+
+    /// Advances 0.35 s (nothing once the scenario is over).
+    pub fn step(&mut self) {
+        if self.end.is_some() {
+            return;
+        }
+        self.metrics.fallback_steps +=
+            usize::from(self.cars[0].plan.as_ref().is_some_and(|p| p.fallback.is_some()));
+        let collided = self.move_cars();
+        self.step += 1;
+        self.metrics.steps = self.step;
+        if collided {
+            self.end = Some(End::Collision);
+        } else if self.metrics.lap_time_s.is_some() {
+            self.end = Some(End::Distance);
+        } else if self.step >= MAX_STEPS {
+            self.end = Some(End::StepLimit);
+        }
+        if self.end.is_none() {
+            self.respawn();
+            self.replan_all();
+        }
+        self.hash_state();
+    }
+
+    /// Runs to the end of the scenario.
+    pub fn run(&mut self) {
+        while self.end.is_none() {
+            self.step();
+        }
+    }
+
+    /// Moves every car along its plan through the step, checking contacts, track limits,
+    /// overtakes and the distance at sub-steps; returns whether two cars touched. On contact the
+    /// cars stay where they touched.
+    fn move_cars(&mut self) -> bool {
+        let sub_steps = self.sub_steps();
+        let h = PLANNING_STEP_S / sub_steps as f64;
+        let t0 = self.time_s();
+        let mut off_track = vec![false; self.cars.len()];
+        let mut previous_progress = self.ego_progress_m();
+        let times: Vec<f64> = (1..=sub_steps).map(|j| h * j as f64).collect();
+        let paths: Vec<Vec<FrenetState>> = self.cars.iter().map(|c| c.states_at(&times)).collect();
+        for (j, &t) in times.iter().enumerate() {
+            let states: Vec<FrenetState> = paths.iter().map(|p| p[j]).collect();
+            let prints: Vec<Footprint> =
+                self.cars.iter().zip(&states).map(|(c, st)| c.footprint(&self.setup, st)).collect();
+            for (i, car) in self.cars.iter().enumerate() {
+                let excess =
+                    off_track_excess(car.reference(&self.setup), &states[i], car.length_m, car.width_m);
+                if excess > 0.0 && !off_track[i] {
+                    off_track[i] = true;
+                    let p = prints[i].centre;
+                    self.events.push(Event {
+                        time_s: t0 + t,
+                        kind: EventKind::OffTrack { car: car.id, position: [p.x, p.y], excess_m: excess },
+                    });
+                }
+            }
+            for i in 1..self.cars.len() {
+                let gap = prints[0].centre.distance(prints[i].centre);
+                self.metrics.min_gap_m = self.metrics.min_gap_m.min(gap);
+                let car = &mut self.cars[i];
+                if !car.overtaken && states[0].s - states[i].s >= OVERTAKE_AHEAD_M {
+                    car.overtaken = true;
+                    let duration_s = t0 + t - car.spawned_at_s;
+                    self.metrics.overtake_times_s.push(duration_s);
+                    self.events.push(Event {
+                        time_s: t0 + t,
+                        kind: EventKind::Overtake { car: car.id, duration_s },
+                    });
+                }
+            }
+            let progress = states[0].s - self.ego_start_s;
+            if self.metrics.lap_time_s.is_none() && progress >= self.distance_m {
+                // Linear within the sub-step (≤ 0.05 s): the error is far below the step.
+                let f = (self.distance_m - previous_progress) / (progress - previous_progress);
+                self.metrics.lap_time_s = Some(t0 + t - h + h * f);
+            }
+            previous_progress = progress;
+            if let Some((a, b)) = first_contact(&prints) {
+                let (pa, pb) = (prints[a].centre, prints[b].centre);
+                self.events.push(Event {
+                    time_s: t0 + t,
+                    kind: EventKind::Collision {
+                        cars: [self.cars[a].id, self.cars[b].id],
+                        positions: [[pa.x, pa.y], [pb.x, pb.y]],
+                    },
+                });
+                self.metrics.collision = true;
+                self.metrics.collision_time_s = Some(t0 + t);
+                for (car, st) in self.cars.iter_mut().zip(states) {
+                    car.state = st;
+                }
+                self.metrics.off_track_steps += usize::from(off_track[0]);
+                return true;
+            }
+        }
+        self.metrics.off_track_steps += usize::from(off_track[0]);
+        for car in &mut self.cars {
+            car.advance(PLANNING_STEP_S);
+        }
+        false
+    }
+
+    /// Sub-steps for this step: at least 0.35 / 0.05, more when two cars that could meet close
+    /// fast, so neither moves more than 0.5 m relative to the other between checks.
+    fn sub_steps(&self) -> usize {
+        let minimum = (PLANNING_STEP_S / MAX_SUB_STEP_S).ceil() as usize;
+        let mut needed = minimum;
+        for (i, a) in self.cars.iter().enumerate() {
+            for b in &self.cars[i + 1..] {
+                let (sa, sb) = (&a.state, &b.state);
+                let reach = a.radius() + b.radius() + (sa.s_dot.abs() + sb.s_dot.abs()) * PLANNING_STEP_S;
+                if self.setup.ego_reference.line().delta_s(sa.s, sb.s).abs() > reach {
+                    continue;
+                }
+                let relative = (sa.s_dot - sb.s_dot).abs() + (sa.n_dot - sb.n_dot).abs();
+                let n = (relative * PLANNING_STEP_S / MAX_RELATIVE_DISPLACEMENT_M).ceil() as usize;
+                needed = needed.max(n);
+            }
+        }
+        needed
+    }
+
+    /// Replaces every opponent the ego is more than 100 m ahead of (when respawn is on) with a
+    /// new one ahead of the ego, of the same kind.
+    fn respawn(&mut self) {
+        if !self.scenario.respawn {
+            return;
+        }
+        let ego_s = self.cars[0].state.s;
+        let mut i = 1;
+        while i < self.cars.len() {
+            if ego_s - self.cars[i].state.s > RESPAWN_AHEAD_M {
+                let kind = match self.cars[i].role {
+                    Role::Opponent(kind) => kind,
+                    Role::Ego => OpponentKind::Raceline,
+                };
+                self.cars.remove(i);
+                let spec = OpponentStart {
+                    kind,
+                    gap_m: self.rng.uniform(RESPAWN_GAP_RANGE_M.0, RESPAWN_GAP_RANGE_M.1),
+                    n_m: self.rng.uniform(RESPAWN_OFFSET_RANGE_M.0, RESPAWN_OFFSET_RANGE_M.1),
+                    v_mps: None,
+                };
+                // A respawn starts within the room by construction (the offset is clamped there).
+                if self.add_opponent(&spec, "respawn").is_ok() {
+                    let id = self.cars.last().map_or(0, |c| c.id);
+                    self.events.push(Event { time_s: self.time_s(), kind: EventKind::Spawn { car: id } });
+                }
+            } else {
+                i += 1;
+            }
+        }
+    }
+
+    /// Adds an opponent `spec.gap_m` ahead of the ego; `field` names it in errors.
+    fn add_opponent(&mut self, spec: &OpponentStart, field: &str) -> Result<(), String> {
+        let s = self.cars[0].state.s + spec.gap_m;
+        let role = Role::Opponent(spec.kind);
+        let state = start_state(&self.setup, role, s, spec.n_m, spec.v_mps, field)?;
+        let vehicle = &self.setup.opponent_vehicle;
+        let car = Car::new(self.next_id, role, vehicle, state, WeightSet::NR, self.time_s());
+        self.next_id += 1;
+        self.cars.push(car);
+        Ok(())
+    }
+
+    /// Every other car as car `index` predicts it.
+    fn predictions_for(&self, index: usize) -> Vec<Prediction> {
+        let times = self.setup.config.times();
+        self.cars
+            .iter()
+            .enumerate()
+            .filter(|&(j, _)| j != index)
+            .map(|(_, other)| other.prediction(&times, self.setup.prediction))
+            .collect()
+    }
+
+    /// Plans every planning car from the current states (all see the same snapshot).
+    fn replan_all(&mut self) {
+        let predictions: Vec<Vec<Prediction>> = (0..self.cars.len())
+            .map(|i| if self.cars[i].reactive { self.predictions_for(i) } else { Vec::new() })
+            .collect();
+        let setup = Arc::clone(&self.setup);
+        for (car, predictions) in self.cars.iter_mut().zip(&predictions) {
+            car.replan(&setup, predictions);
+        }
+    }
+
+    /// Adds the current state of every car to the digest.
+    fn hash_state(&mut self) {
+        self.digest.write_u64(self.step as u64);
+        for car in &self.cars {
+            self.digest.write_u64(u64::from(car.id));
+            let st = &car.state;
+            for x in [st.s, st.s_dot, st.s_ddot, st.n, st.n_dot, st.n_ddot] {
+                self.digest.write_f64(x);
+            }
+            self.digest.write_u64(car.plan.as_ref().map_or(u64::MAX, |p| p.chosen as u64));
+        }
+    }
+}
+
+/// The first pair of overlapping footprints (lowest indices first), if any.
+fn first_contact(prints: &[Footprint]) -> Option<(usize, usize)> {
+    for (i, a) in prints.iter().enumerate() {
+        for (j, b) in prints.iter().enumerate().skip(i + 1) {
+            if a.centre.distance(b.centre) <= a.radius() + b.radius() && a.overlaps(b) {
+                return Some((i, j));
+            }
+        }
+    }
+    None
+}
+
+/// A car's start state at arc length `s`: offset `n` (must lie within the room at s) and speed
+/// `v` (default: its reference's target speed there).
+fn start_state(
+    setup: &Setup,
+    role: Role,
+    s: f64,
+    n: f64,
+    v: Option<f64>,
+    field: &str,
+) -> Result<FrenetState, String> {
+    let (reference, vehicle) = match role {
+        Role::Ego => (&setup.ego_reference, &setup.ego_vehicle),
+        Role::Opponent(_) => (&setup.opponent_reference, &setup.opponent_vehicle),
+    };
+    let road = reference.road(s);
+    let half = 0.5 * vehicle.width_m;
+    let (lo, hi) = (half - road.w_right, road.w_left - half);
+    if !(lo..=hi).contains(&n) {
+        return Err(format!(
+            "{field}.n_m is {n}, outside the track's room {lo:.2}..={hi:.2} m at s = {:.1} m",
+            reference.line().wrap(s)
+        ));
+    }
+    let v = v.unwrap_or(road.v_ref);
+    if v > vehicle.v_max_mps {
+        return Err(format!("{field}.v_mps is {v}, above the car's maximum {} m/s", vehicle.v_max_mps));
+    }
+    Ok(FrenetState { s, s_dot: v.max(0.1), n, ..FrenetState::default() })
+}
