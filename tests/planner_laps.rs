@@ -4,10 +4,11 @@
 
 use std::process::Command;
 
-use overtake::planner::{PlannerConfig, ReferenceLine, WeightSet};
+use std::sync::Arc;
+
+use overtake::planner::{PlannerConfig, WeightSet};
 use overtake::sim;
 use overtake::track::Track;
-use overtake::vehicle::Vehicle;
 
 mod common;
 
@@ -15,13 +16,13 @@ mod common;
 fn nominal_racing_laps_every_reference_circuit_on_track() {
     let Some(paths) = common::reference_circuits() else { return };
     assert_eq!(paths.len(), 25);
-    let vehicle = Vehicle::ego_preset();
     let mut off_track = Vec::new();
     for path in paths {
         let track = Track::load(&path).unwrap();
-        let reference = ReferenceLine::for_track(&track, &vehicle).unwrap();
         let config = PlannerConfig { relative: true, ..PlannerConfig::default() };
-        let lap = sim::drive_lap(&reference, &vehicle, &config, &WeightSet::NR);
+        let setup = Arc::new(sim::Setup::new("circuit", track, config).unwrap());
+        let (track, reference) = (&setup.track, &setup.ego_reference);
+        let lap = sim::drive_lap(&setup, &WeightSet::NR).unwrap();
         println!(
             "{:>14}: lap {:.2} s (raceline profile {:.2} s), {} steps, {} fallback",
             track.name(),

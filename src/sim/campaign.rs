@@ -61,7 +61,7 @@ pub struct Row {
 /// The `index`-th scenario of a campaign of `count` on `setup`'s track: the ego on the raceline
 /// at s = index·L/count and its target speed; one opponent ahead at a gap and offset drawn from
 /// stream `index` of `seed`; respawn on; one lap.
-pub fn scenario(setup: &Setup, track_id: &str, spec: &CampaignSpec, mode: Mode, index: usize) -> Scenario {
+pub fn scenario(setup: &Setup, spec: &CampaignSpec, mode: Mode, index: usize) -> Scenario {
     let length = setup.ego_reference.length();
     let mut rng = Rng::stream(spec.seed, index as u64);
     let s = length * index as f64 / spec.scenarios.max(1) as f64;
@@ -72,7 +72,7 @@ pub fn scenario(setup: &Setup, track_id: &str, spec: &CampaignSpec, mode: Mode, 
     let n = rng.uniform(OFFSET_RANGE_M.0, OFFSET_RANGE_M.1);
     let n = if lo < hi { n.clamp(lo, hi) } else { 0.0 };
     Scenario {
-        track: track_id.to_owned(),
+        track: setup.track_id.clone(),
         seed: rng.next_u64(),
         ego: EgoStart { s_m: s, n_m: 0.0, v_mps: None },
         mode,
@@ -83,12 +83,12 @@ pub fn scenario(setup: &Setup, track_id: &str, spec: &CampaignSpec, mode: Mode, 
 }
 
 /// Runs the campaign: the metrics of every scenario, mode-major (`[mode][index]`).
-pub fn run(setup: &Arc<Setup>, track_id: &str, spec: &CampaignSpec) -> Result<Vec<Vec<Metrics>>, String> {
+pub fn run(setup: &Arc<Setup>, spec: &CampaignSpec) -> Result<Vec<Vec<Metrics>>, String> {
     let jobs: Vec<Scenario> = spec
         .modes
         .iter()
         .flat_map(|&mode| (0..spec.scenarios).map(move |i| (mode, i)))
-        .map(|(mode, i)| scenario(setup, track_id, spec, mode, i))
+        .map(|(mode, i)| scenario(setup, spec, mode, i))
         .collect();
     let run_one = |sc: &Scenario| -> Result<Metrics, String> {
         let mut world = World::new(Arc::clone(setup), sc)?;

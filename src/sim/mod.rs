@@ -9,6 +9,7 @@ mod metrics;
 pub mod scenario;
 mod setup;
 mod solo;
+pub mod trace;
 mod world;
 
 pub use car::{Car, PredictionKind, Role};

@@ -13,6 +13,8 @@ pub const OPPONENT_ACCELERATION_SHARE: f64 = 0.9;
 /// Track, vehicles, reference lines and planner grid of a world.
 #[derive(Clone, Debug)]
 pub struct Setup {
+    /// The track's id in scenarios (a shipped id or a file stem).
+    pub track_id: String,
     /// The track.
     pub track: Track,
     /// The ego's vehicle.
@@ -31,15 +33,17 @@ pub struct Setup {
 }
 
 impl Setup {
-    /// The setup for `track` with the ego preset and an opponent with 90 % of its limits.
-    pub fn new(track: Track, config: PlannerConfig) -> Result<Setup, String> {
+    /// The setup for `track` (called `track_id` in scenarios) with the ego preset and an
+    /// opponent with 90 % of its limits.
+    pub fn new(track_id: &str, track: Track, config: PlannerConfig) -> Result<Setup, String> {
         let ego = Vehicle::ego_preset();
         let opponent = ego.with_acceleration_scale(OPPONENT_ACCELERATION_SHARE, "AV-21 opponent (90 %)");
-        Setup::with_vehicles(track, ego, opponent, config)
+        Setup::with_vehicles(track_id, track, ego, opponent, config)
     }
 
     /// The setup with the given vehicles.
     pub fn with_vehicles(
+        track_id: &str,
         track: Track,
         ego_vehicle: Vehicle,
         opponent_vehicle: Vehicle,
@@ -50,6 +54,7 @@ impl Setup {
         let ego_reference = ReferenceLine::from_offsets(&track, &ego_vehicle, &offsets);
         let opponent_reference = ReferenceLine::from_offsets(&track, &opponent_vehicle, &offsets);
         Ok(Setup {
+            track_id: track_id.to_owned(),
             track,
             ego_vehicle,
             opponent_vehicle,

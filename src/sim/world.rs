@@ -11,6 +11,7 @@ use super::digest::Digest;
 use super::metrics::Metrics;
 use super::scenario::{OpponentKind, OpponentStart, Scenario};
 use super::setup::Setup;
+use super::trace::TraceRow;
 use crate::planner::{FrenetState, PLANNING_STEP_S, Prediction, WeightSet};
 use crate::rng::Rng;
 
@@ -98,6 +99,8 @@ pub struct World {
     pub metrics: Metrics,
     /// Set once the scenario is over.
     pub end: Option<End>,
+    /// The state trace, when recording (see [`World::record_trace`]).
+    pub trace: Option<Vec<TraceRow>>,
     rng: Rng,
     digest: Digest,
     next_id: u32,
@@ -110,6 +113,12 @@ impl World {
     /// scenario field (a start outside the track's room, a speed above the car's maximum).
     pub fn new(setup: Arc<Setup>, scenario: &Scenario) -> Result<World, String> {
         scenario.validate()?;
+        if scenario.track != setup.track_id {
+            return Err(format!(
+                "track `{}` does not match the loaded track `{}`",
+                scenario.track, setup.track_id
+            ));
+        }
         let reference = &setup.ego_reference;
         let length = reference.length();
         let ego_s = scenario.ego.s_m;
@@ -124,6 +133,7 @@ impl World {
             events: Vec::new(),
             metrics: Metrics::default(),
             end: None,
+            trace: None,
             rng: Rng::new(scenario.seed),
             digest: Digest::new(),
             next_id: 1,
@@ -137,6 +147,14 @@ impl World {
         world.replan_all();
         world.hash_state();
         Ok(world)
+    }
+
+    /// Starts recording the state trace (the current step's rows included).
+    pub fn record_trace(&mut self) {
+        if self.trace.is_none() {
+            self.trace = Some(Vec::new());
+            self.push_trace_rows();
+        }
     }
 
     /// The shared track, vehicles and reference lines.
@@ -372,8 +390,55 @@ impl World {
         }
     }
 
-    /// Adds the current state of every car to the digest.
+    /// Adds every car's row at the current step to the trace.
+    fn push_trace_rows(&mut self) {
+        let time_s = self.time_s();
+        let rows: Vec<TraceRow> = self
+            .cars
+            .iter()
+            .map(|car| {
+                let st = &car.state;
+                let print = car.footprint(&self.setup, st);
+                let kappa = car.reference(&self.setup).line().at(st.s).kappa;
+                let (terms, total, fallback) = match &car.plan {
+                    Some(p) => (
+                        p.candidates.terms[p.chosen].as_array(),
+                        p.candidates.total[p.chosen],
+                        p.fallback.is_some(),
+                    ),
+                    None => ([0.0; 5], 0.0, false),
+                };
+                TraceRow {
+                    time_s,
+                    car: car.id,
+                    role: match car.role {
+                        Role::Ego => "ego",
+                        Role::Opponent(kind) => kind.name(),
+                    },
+                    s: st.s,
+                    n: st.n,
+                    x: print.centre.x,
+                    y: print.centre.y,
+                    heading: libm::atan2(print.forward.y, print.forward.x),
+                    v: libm::hypot((1.0 - kappa * st.n) * st.s_dot, st.n_dot),
+                    a: st.s_ddot,
+                    mode: mode_name(&car.weights),
+                    terms,
+                    total,
+                    fallback,
+                }
+            })
+            .collect();
+        if let Some(trace) = &mut self.trace {
+            trace.extend(rows);
+        }
+    }
+
+    /// Adds the current state of every car to the digest (and the trace when recording).
     fn hash_state(&mut self) {
+        if self.trace.is_some() {
+            self.push_trace_rows();
+        }
         self.digest.write_u64(self.step as u64);
         for car in &self.cars {
             self.digest.write_u64(u64::from(car.id));
@@ -384,6 +449,14 @@ impl World {
             self.digest.write_u64(car.plan.as_ref().map_or(u64::MAX, |p| p.chosen as u64));
         }
     }
+}
+
+/// The preset name of `weights`, or `custom`.
+fn mode_name(weights: &WeightSet) -> &'static str {
+    [(WeightSet::NR, "nr"), (WeightSet::AG, "ag"), (WeightSet::CD, "cd")]
+        .iter()
+        .find(|(w, _)| w == weights)
+        .map_or("custom", |(_, name)| name)
 }
 
 /// The first pair of overlapping footprints (lowest indices first), if any.

@@ -15,6 +15,7 @@ mod error;
 pub mod json;
 pub mod raceline;
 pub mod reference;
+pub mod shipped;
 pub mod speed_profile;
 
 use glam::DVec2;

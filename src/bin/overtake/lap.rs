@@ -1,10 +1,12 @@
 //! `overtake lap --track FILE --mode nr|ag|cd|custom [--weights W,W,W,W,W] [--relative]
 //! [--vehicle FILE] [--json]`: one car, one lap from s = 0 with a static weight set.
 
+use std::sync::Arc;
 use std::time::Instant;
 
-use overtake::planner::{PlannerConfig, ReferenceLine, WeightSet};
+use overtake::planner::{PlannerConfig, WeightSet};
 use overtake::sim;
+use overtake::track::shipped;
 
 use crate::args::{self, Spec};
 use crate::failure::Failure;
@@ -27,15 +29,19 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     };
     let track = inputs::track(&parsed, "lap")?;
     let vehicle = inputs::vehicle(&parsed, "lap")?;
-    let reference = ReferenceLine::for_track(&track, &vehicle)
-        .map_err(|e| Failure::usage(format!("lap: {}: {e}", track.name())))?;
-    let started = Instant::now();
     let config = PlannerConfig { relative: parsed.flag("relative"), ..PlannerConfig::default() };
-    let result = sim::drive_lap(&reference, &vehicle, &config, &weights);
+    let name = track.name().to_owned();
+    let id = parsed.value("track").map_or_else(|| "track".to_owned(), shipped::id_from_path);
+    let opponent = vehicle.with_acceleration_scale(sim::OPPONENT_ACCELERATION_SHARE, "opponent");
+    let setup = sim::Setup::with_vehicles(&id, track, vehicle, opponent, config)
+        .map_err(|e| Failure::usage(format!("lap: {name}: {e}")))?;
+    let started = Instant::now();
+    let result =
+        sim::drive_lap(&Arc::new(setup), &weights).map_err(|e| Failure::usage(format!("lap: {e}")))?;
     let compute_ms = started.elapsed().as_secs_f64() * 1e3;
     if parsed.flag("json") {
         let out = serde_json::json!({
-            "track": track.name(),
+            "track": name,
             "mode": mode.to_ascii_lowercase(),
             "lap_time_s": if result.finished { Some(result.lap_time_s) } else { None },
             "finished": result.finished,
@@ -48,7 +54,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     } else {
         println!(
             "{} ({}): lap {:.2} s in {} steps, {} fallback, {} off-track ({:.0} ms)",
-            track.name(),
+            name,
             mode.to_ascii_uppercase(),
             result.lap_time_s,
             result.steps,
