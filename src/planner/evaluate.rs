@@ -1,5 +1,5 @@
-//! Stages 3 and 4 for a group of candidates: Cartesian conversion of every point, the five
-//! hard checks, and the five cost terms integrated with the trapezoid rule on the time grid.
+//! Stages 3 and 4 at one trajectory point: Cartesian conversion, the five hard checks, and the
+//! five cost terms, integrated with the trapezoid rule on the time grid by [`super::group`].
 //!
 //! Per point, with q = 1 − κ·n, n' = ṅ/ṡ, n'' = (n̈ − n'·s̈)/ṡ² and tan χ = n'/q:
 //! v = √(q²ṡ² + ṅ²), path curvature κ_p = ((n'' + (κ'n + κn')·tan χ)·cos²χ/q + κ)·cos χ/q,
@@ -15,8 +15,7 @@
 //! - c_c = Σ_opp (|Δv| + 1 m/s)/max(t, 0.1 s)² at points where the footprints overlap in the
 //!   Frenet frame (|Δs| < (L₁+L₂)/2 + margin, |Δn| < (W₁+W₂)/2 + margin): soon and fast is worst.
 
-use super::sampling::Group;
-use super::{Candidates, Check, Failure, Prediction, ReferenceLine, WeightSet};
+use super::{Check, ReferenceLine, WeightSet};
 use crate::vehicle::Vehicle;
 
 /// The scalings inside the cost terms (the paper gives only the weights).
@@ -68,7 +67,7 @@ impl TermCosts {
 /// Slack of the track-limits check, m: the room to the edges comes from projecting the
 /// reference line onto the centreline, good to about a centimetre, and the raceline itself runs
 /// exactly at the clearance at its apexes, where a candidate following it must not fail.
-const TRACK_LIMIT_SLACK_M: f64 = 0.02;
+pub(super) const TRACK_LIMIT_SLACK_M: f64 = 0.02;
 
 /// Reference-line data at one time point of a longitudinal profile, shared by its group.
 pub struct Station {
@@ -180,7 +179,7 @@ pub fn first_failed_check(
 }
 
 /// The five checks of `point`; on success its tyre utilisation, which the cost reuses.
-fn check_point(
+pub(super) fn check_point(
     point: &PointKinematics,
     n: f64,
     station: &Station,
@@ -212,141 +211,7 @@ pub fn recovery_band(start_excess: f64, t: f64, horizon: f64) -> f64 {
     (start_excess * (1.0 - t / horizon)).max(0.0)
 }
 
-/// How far the lateral offset `n` (m) lies beyond the clearance at `station`, m (0 inside).
-fn excess(n: f64, station: &Station, vehicle: &Vehicle) -> f64 {
-    let clearance = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M;
-    (n - (station.road.w_left - clearance)).max(clearance - station.road.w_right - n).max(0.0)
-}
-
 /// Tyre utilisation of the point's apparent accelerations (1 = on the gg limit).
 pub fn utilisation(point: &PointKinematics, vehicle: &Vehicle) -> f64 {
     vehicle.tyre_limits(point.v, point.apparent.load).utilisation(point.apparent.ax, point.apparent.ay)
-}
-
-/// A proximity factor below this adds nothing measurable to any cost.
-const NEGLIGIBLE: f64 = 1e-12;
-
-/// An opponent's longitudinal relation to one station.
-struct Longitudinal {
-    /// Gap from the ego's s to the opponent's, wrapped into half a lap either way, m.
-    ds: f64,
-    /// exp(−k_s·Δs²)·exp(−4(t/T)²).
-    gaussian: f64,
-}
-
-/// `ds` (m) wrapped into [−lap/2, lap/2].
-fn wrapped_gap(ds: f64, lap: f64) -> f64 {
-    let d = ds % lap;
-    if d > 0.5 * lap {
-        d - lap
-    } else if d < -0.5 * lap {
-        d + lap
-    } else {
-        d
-    }
-}
-
-/// Evaluates every candidate of `group` and appends it to `out`.
-pub fn group(
-    reference: &ReferenceLine,
-    vehicle: &Vehicle,
-    times: &[f64],
-    group: &Group,
-    opponents: &[Prediction],
-    scales: &CostScales,
-    out: &mut Candidates,
-) {
-    let horizon = times[times.len() - 1];
-    let dt = horizon / (times.len() - 1) as f64;
-    let stations: Vec<Station> = times.iter().map(|&t| Station::new(reference, &group.lon, t)).collect();
-    let fades: Vec<f64> = times.iter().map(|t| libm::exp(-4.0 * (t / horizon) * (t / horizon))).collect();
-    let lap = reference.length();
-    let start_excess = group.lat.first().map_or(0.0, |lat| excess(lat.eval(0.0)[0], &stations[0], vehicle));
-    // Everything about each opponent that depends only on the longitudinal profile, once per
-    // group instead of once per candidate: the wrapped gap and the faded longitudinal Gaussian.
-    let longitudinal: Vec<Vec<Longitudinal>> = stations
-        .iter()
-        .enumerate()
-        .map(|(k, st)| {
-            opponents
-                .iter()
-                .map(|opp| {
-                    let ds = wrapped_gap(opp.s[k] - st.lon[0], lap);
-                    Longitudinal { ds, gaussian: libm::exp(-scales.proximity_ks * ds * ds) * fades[k] }
-                })
-                .collect()
-        })
-        .collect();
-    // Centre distances below which the two footprints (plus the margin) overlap, m.
-    let reaches: Vec<(f64, f64)> = opponents
-        .iter()
-        .map(|o| {
-            (
-                0.5 * (vehicle.length_m + o.length_m) + scales.collision_margin_m,
-                0.5 * (vehicle.width_m + o.width_m) + scales.collision_margin_m,
-            )
-        })
-        .collect();
-    for lat in &group.lat {
-        let mut failure: Option<Failure> = None;
-        let mut terms = TermCosts::default();
-        for (k, st) in stations.iter().enumerate() {
-            let state = lat.eval(st.t);
-            let n = state[0];
-            out.x.push(st.pos.x + st.normal.x * n);
-            out.y.push(st.pos.y + st.normal.y * n);
-            if failure.is_some() {
-                continue;
-            }
-            let recovery = recovery_band(start_excess, st.t, horizon);
-            // Point 0 is the start state, fixed by the previous plan: no candidate can change it,
-            // so it is not held against any of them. The track-limits test needs only n, so it
-            // runs before the (costlier) kinematics and rejects off-track candidates cheaply.
-            if k > 0 && excess(n, st, vehicle) > recovery {
-                failure = Some(Failure { check: Check::TrackLimits, point: k });
-                continue;
-            }
-            let point = match kinematics(st, state, vehicle) {
-                Ok(p) => p,
-                Err(check) => {
-                    failure = Some(Failure { check, point: k });
-                    continue;
-                }
-            };
-            let u = match check_point(&point, n, st, vehicle, recovery) {
-                Ok(u) => u,
-                Err(_) if k == 0 => utilisation(&point, vehicle),
-                Err(check) => {
-                    failure = Some(Failure { check, point: k });
-                    continue;
-                }
-            };
-            let weight = if k == 0 || k + 1 == stations.len() { 0.5 * dt } else { dt };
-            let dv = point.v - st.road.v_ref;
-            let c_v = if dv > 0.0 { scales.overspeed_factor * dv * dv } else { dv * dv };
-            let u2 = u * u;
-            let u8 = u2 * u2 * u2 * u2;
-            let (mut c_pr, mut c_c) = (0.0, 0.0);
-            for ((opp, near), &(reach_s, reach_n)) in opponents.iter().zip(&longitudinal[k]).zip(&reaches) {
-                let dn = opp.n[k] - n;
-                if near.gaussian > NEGLIGIBLE {
-                    c_pr += near.gaussian * libm::exp(-scales.proximity_kn * dn * dn);
-                }
-                if near.ds.abs() < reach_s && dn.abs() < reach_n {
-                    let soon = st.t.max(0.1);
-                    c_c += ((point.v - opp.v[k]).abs() + 1.0) / (soon * soon);
-                }
-            }
-            terms.raceline += weight * n * n * st.t / horizon;
-            terms.velocity += weight * c_v;
-            terms.acceleration += weight * u8;
-            terms.proximity += weight * c_pr;
-            terms.collision += weight * c_c;
-        }
-        out.failure.push(failure);
-        out.terms.push(terms);
-        out.total.push(0.0);
-        out.lon.push(group.lon);
-        out.lat.push(*lat);
-    }
 }

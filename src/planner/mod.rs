@@ -8,6 +8,7 @@
 
 mod evaluate;
 pub mod fixture;
+mod group;
 mod polynomial;
 mod prediction;
 mod reference;
@@ -225,8 +226,18 @@ pub fn plan(
     candidates.x.reserve(config.candidates() * times.len());
     candidates.y.reserve(config.candidates() * times.len());
     let scales = CostScales::default();
+    let mut workspace = group::Workspace::new(vehicle);
     for group in &ends {
-        evaluate::group(reference, vehicle, &times, group, opponents, &scales, &mut candidates);
+        group::evaluate(
+            &mut workspace,
+            reference,
+            vehicle,
+            &times,
+            group,
+            opponents,
+            &scales,
+            &mut candidates,
+        );
     }
     candidates.count = candidates.lon.len();
     for c in 0..candidates.count {
