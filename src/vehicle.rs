@@ -252,7 +252,8 @@ fn interpolate(rows: &[[f64; 2]], x: f64) -> f64 {
 
 /// x^p for x ≥ 0, exact and fast for the common exponents 1, 1.5 and 2 (the planner evaluates
 /// it at every trajectory point).
-fn power(x: f64, p: f64) -> f64 {
+#[inline]
+pub(crate) fn power(x: f64, p: f64) -> f64 {
     if p == 2.0 {
         x * x
     } else if p == 1.5 {

@@ -15,6 +15,7 @@
 //! - c_c = Σ_opp (|Δv| + 1 m/s)/max(t, 0.1 s)² at points where the footprints overlap in the
 //!   Frenet frame (|Δs| < (L₁+L₂)/2 + margin, |Δn| < (W₁+W₂)/2 + margin): soon and fast is worst.
 
+use super::limits::Limits;
 use super::{Check, ReferenceLine, WeightSet};
 use crate::vehicle::Vehicle;
 
@@ -87,6 +88,8 @@ pub struct Station {
     trig: crate::track::AttitudeTrig,
     /// Road-frame rates along the reference.
     rates: crate::track::RoadRates,
+    /// 1/ṡ and 1/ṡ², s/m and s²/m² (infinite or meaningless for ṡ ≤ 0, which fails first).
+    inv_s_dot: [f64; 2],
 }
 
 impl Station {
@@ -106,6 +109,7 @@ impl Station {
             rates: a.rates_with(&trig, p.kappa),
             road,
             trig,
+            inv_s_dot: [1.0 / s_dot, 1.0 / (s_dot * s_dot)],
         }
     }
 }
@@ -132,30 +136,43 @@ pub struct PointKinematics {
 /// The Cartesian kinematics at `station` with lateral state `[n, ṅ, n̈]`, or the check that
 /// makes the point meaningless (ṡ ≤ 0: no progress; 1 − κn ≤ 0: past the centre of curvature).
 pub fn kinematics(station: &Station, lat: [f64; 3], vehicle: &Vehicle) -> Result<PointKinematics, Check> {
+    if 1.0 - station.kappa[0] * lat[0] <= 0.0 {
+        return Err(Check::Curvature);
+    }
+    if station.lon[1] <= 0.0 {
+        return Err(Check::Speed);
+    }
+    Ok(kinematics_unchecked(station, lat, vehicle))
+}
+
+/// [`kinematics`] without its two validity tests (the result is meaningless where they fail),
+/// so the group loop can compute every candidate without branching and test afterwards.
+#[inline(always)]
+pub(super) fn kinematics_unchecked(station: &Station, lat: [f64; 3], vehicle: &Vehicle) -> PointKinematics {
     let [n, n_dot, n_ddot] = lat;
     let [_, s_dot, s_ddot] = station.lon;
     let [kappa, dkappa] = station.kappa;
+    let [inv_s_dot, inv_s_dot2] = station.inv_s_dot;
     let q = 1.0 - kappa * n;
-    if q <= 0.0 {
-        return Err(Check::Curvature);
-    }
-    if s_dot <= 0.0 {
-        return Err(Check::Speed);
-    }
-    let n1 = n_dot / s_dot;
-    let n2 = (n_ddot - n1 * s_ddot) / (s_dot * s_dot);
-    let tan_chi = n1 / q;
-    let cos2 = 1.0 / (1.0 + tan_chi * tan_chi);
-    let cos_chi = libm::sqrt(cos2);
-    let sin_chi = tan_chi * cos_chi;
-    let kappa_path = ((n2 + (dkappa * n + kappa * n1) * tan_chi) * cos2 / q + kappa) * cos_chi / q;
-    let v = libm::sqrt(q * q * s_dot * s_dot + n_dot * n_dot);
+    let n1 = n_dot * inv_s_dot;
+    let n2 = (n_ddot - n1 * s_ddot) * inv_s_dot2;
+    // With h = √(q² + n'²): cos χ = q/h, sin χ = n'/h and v = ṡ·h, so one square root and one
+    // division (of 1/(q·h), giving both 1/q and 1/h) serve the heading, the speed and a_x.
+    let h = libm::sqrt(q * q + n1 * n1);
+    let inv_qh = 1.0 / (q * h);
+    let (inv_q, inv_h) = (h * inv_qh, q * inv_qh);
+    let tan_chi = n1 * inv_q;
+    let cos_chi = q * inv_h;
+    let sin_chi = n1 * inv_h;
+    let cos2 = cos_chi * cos_chi;
+    let kappa_path = ((n2 + (dkappa * n + kappa * n1) * tan_chi) * cos2 * inv_q + kappa) * cos_chi * inv_q;
+    let v = s_dot * h;
     let q_dot = -(dkappa * s_dot * n + kappa * n_dot);
-    let ax = (q * s_dot * (q_dot * s_dot + q * s_ddot) + n_dot * n_ddot) / v;
+    let ax = (q * s_dot * (q_dot * s_dot + q * s_ddot) + n_dot * n_ddot) * (inv_h * inv_s_dot);
     let ay = kappa_path * v * v;
     let motion = crate::dynamics::Motion { v, s_dot, ax, ay, sin_chi, cos_chi };
     let apparent = crate::dynamics::apparent(&motion, &station.trig, &station.rates, vehicle);
-    Ok(PointKinematics {
+    PointKinematics {
         pos: station.pos + station.normal * n,
         v,
         chi: [sin_chi, cos_chi],
@@ -163,7 +180,7 @@ pub fn kinematics(station: &Station, lat: [f64; 3], vehicle: &Vehicle) -> Result
         ax,
         ay,
         apparent,
-    })
+    }
 }
 
 /// The first check `point` fails, given its lateral offset `n` (m) and `recovery` (m): how far
@@ -175,31 +192,32 @@ pub fn first_failed_check(
     vehicle: &Vehicle,
     recovery: f64,
 ) -> Option<Check> {
-    check_point(point, n, station, vehicle, recovery).err()
+    check_point(point, n, station, vehicle, &Limits::new(vehicle), recovery).err()
 }
 
 /// The five checks of `point`; on success its tyre utilisation, which the cost reuses.
-pub(super) fn check_point(
+fn check_point(
     point: &PointKinematics,
     n: f64,
     station: &Station,
     vehicle: &Vehicle,
+    limits: &Limits,
     recovery: f64,
 ) -> Result<f64, Check> {
     let clearance = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M - recovery;
-    if point.kappa.abs() > vehicle.kappa_max_per_m {
+    if point.kappa.abs() > limits.kappa_max {
         return Err(Check::Curvature);
     }
-    if point.v > vehicle.v_max_mps {
+    if point.v > limits.v_max {
         return Err(Check::Speed);
     }
     if n > station.road.w_left - clearance || n < clearance - station.road.w_right {
         return Err(Check::TrackLimits);
     }
-    if point.apparent.ax > vehicle.engine_ax(point.v) {
+    if limits.exceeds_engine(point.v, point.apparent.ax) {
         return Err(Check::Engine);
     }
-    let u = utilisation(point, vehicle);
+    let u = point_utilisation(point, limits);
     if u > 1.0 { Err(Check::Acceleration) } else { Ok(u) }
 }
 
@@ -213,5 +231,11 @@ pub fn recovery_band(start_excess: f64, t: f64, horizon: f64) -> f64 {
 
 /// Tyre utilisation of the point's apparent accelerations (1 = on the gg limit).
 pub fn utilisation(point: &PointKinematics, vehicle: &Vehicle) -> f64 {
-    vehicle.tyre_limits(point.v, point.apparent.load).utilisation(point.apparent.ax, point.apparent.ay)
+    point_utilisation(point, &Limits::new(vehicle))
+}
+
+/// [`utilisation`] with the vehicle's limits prepared.
+#[inline]
+pub(super) fn point_utilisation(point: &PointKinematics, limits: &Limits) -> f64 {
+    limits.utilisation(point.v, point.apparent.load, point.apparent.ax, point.apparent.ay)
 }

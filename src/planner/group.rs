@@ -7,6 +7,7 @@
 //! buffers live in a [`Workspace`] made once per plan, so no group allocates.
 
 use super::evaluate::{self, CostScales, Station, TRACK_LIMIT_SLACK_M, TermCosts};
+use super::limits::Limits;
 use super::sampling::Group;
 use super::{Candidates, Check, Failure, Prediction, ReferenceLine};
 use crate::vehicle::Vehicle;
@@ -58,25 +59,20 @@ pub struct Workspace {
     failure: Vec<Option<Failure>>,
     /// Per candidate of the current group: the cost integrals so far.
     terms: Vec<TermCosts>,
-    /// The smallest drive acceleration the engine table gives at any speed, m/s², slightly
-    /// lowered: at or below it the engine check passes without interpolating the table.
-    engine_floor: f64,
+    /// The vehicle's limits, prepared.
+    limits: Limits,
 }
 
 impl Workspace {
     /// Empty buffers for `vehicle`.
     pub fn new(vehicle: &Vehicle) -> Workspace {
-        let lowest = vehicle.engine_ax_max_mps2.iter().map(|r| r[1]).fold(f64::INFINITY, f64::min);
-        // Linear interpolation between two rows stays within them up to rounding; the factor
-        // covers that rounding, so the shortcut never passes a point the table would fail.
-        let engine_floor = lowest * (1.0 - 1e-9);
         Workspace {
             stations: Vec::new(),
             shared: Vec::new(),
             opponents: Vec::new(),
             failure: Vec::new(),
             terms: Vec::new(),
-            engine_floor,
+            limits: Limits::new(vehicle),
         }
     }
 }
@@ -179,7 +175,7 @@ pub fn evaluate(
             if ws.failure[j].is_some() {
                 continue;
             }
-            match point(st, sh, k, state, vehicle, ws.engine_floor, near, scales, horizon) {
+            match point(st, sh, k, state, vehicle, &ws.limits, near, scales, horizon) {
                 Ok(costs) => {
                     let terms = &mut ws.terms[j];
                     terms.raceline += costs[0];
@@ -210,7 +206,7 @@ fn point(
     k: usize,
     state: [f64; 3],
     vehicle: &Vehicle,
-    engine_floor: f64,
+    limits: &Limits,
     near: &[Opponent],
     scales: &CostScales,
     horizon: f64,
@@ -222,18 +218,18 @@ fn point(
         return Err(Check::TrackLimits);
     }
     let p = evaluate::kinematics(st, state, vehicle)?;
-    let checked = if p.kappa.abs() > vehicle.kappa_max_per_m {
+    let checked = if p.kappa.abs() > limits.kappa_max {
         Err(Check::Curvature)
-    } else if p.v > vehicle.v_max_mps {
+    } else if p.v > limits.v_max {
         Err(Check::Speed)
     } else if n > sh.hi || n < sh.lo {
         Err(Check::TrackLimits)
-    } else if p.apparent.ax > engine_floor && p.apparent.ax > vehicle.engine_ax(p.v) {
+    } else if limits.exceeds_engine(p.v, p.apparent.ax) {
         Err(Check::Engine)
     } else {
         Ok(())
     };
-    let u = evaluate::utilisation(&p, vehicle);
+    let u = evaluate::point_utilisation(&p, limits);
     match checked {
         Err(check) if k > 0 => return Err(check),
         _ if k > 0 && u > 1.0 => return Err(Check::Acceleration),

@@ -9,6 +9,7 @@
 mod evaluate;
 pub mod fixture;
 mod group;
+mod limits;
 mod polynomial;
 mod prediction;
 mod reference;

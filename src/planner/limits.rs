@@ -1,0 +1,96 @@
+//! The vehicle's engine and tyre limits in the form the planner evaluates at every point:
+//! tables with precomputed slopes and reciprocal limits, so a point costs one division for the
+//! gg check instead of a table division plus one per axis. Same limits as
+//! [`Vehicle::engine_ax`] and [`Vehicle::tyre_limits`], equal up to rounding.
+
+use crate::vehicle::{self, Vehicle};
+
+/// A `[x, y]` table, linear between rows and clamped at both ends, as `(x, y, slope to the
+/// next row)` rows behind a copy of the first row with slope 0: the row to interpolate from is
+/// then the number of rows at or below x, found without branching (the planner looks up the
+/// speed of every point, in no predictable order).
+#[derive(Clone, Debug)]
+struct Table(Vec<[f64; 3]>);
+
+impl Table {
+    fn new(rows: &[[f64; 2]]) -> Table {
+        let slope =
+            |i: usize| rows.get(i + 1).map_or(0.0, |next| (next[1] - rows[i][1]) / (next[0] - rows[i][0]));
+        let first = [rows[0][0], rows[0][1], 0.0];
+        Table(
+            std::iter::once(first)
+                .chain((0..rows.len()).map(|i| [rows[i][0], rows[i][1], slope(i)]))
+                .collect(),
+        )
+    }
+
+    #[inline(always)]
+    fn at(&self, x: f64) -> f64 {
+        let rows = &self.0;
+        let k = rows[1..].iter().map(|r| usize::from(r[0] <= x)).sum::<usize>();
+        // Below the first row and past the last the slope is 0: clamped.
+        let [x0, y0, slope] = rows[k];
+        y0 + slope * (x - x0)
+    }
+}
+
+/// Engine and tyre limits of one vehicle, prepared for the planner.
+#[derive(Clone, Debug)]
+pub struct Limits {
+    /// Largest path curvature, 1/m.
+    pub kappa_max: f64,
+    /// Top speed, m/s.
+    pub v_max: f64,
+    /// Drive force per mass over speed, m/s².
+    engine: Table,
+    /// The smallest drive acceleration the engine table gives at any speed, m/s², slightly
+    /// lowered: at or below it the engine check passes without looking up the table.
+    engine_floor: f64,
+    /// The gg scale over speed (downforce); `None`: 1 at every speed.
+    speed_scale: Option<Table>,
+    /// 1/a_x,max, 1/|a_x,min| and 1/a_y,max at scale 1, s²/m.
+    inv_ax_forward: f64,
+    inv_ax_braking: f64,
+    inv_ay: f64,
+    /// gg exponent p.
+    p: f64,
+}
+
+impl Limits {
+    /// The limits of `vehicle`.
+    pub fn new(vehicle: &Vehicle) -> Limits {
+        let lowest = vehicle.engine_ax_max_mps2.iter().map(|r| r[1]).fold(f64::INFINITY, f64::min);
+        let gg = &vehicle.gg;
+        Limits {
+            kappa_max: vehicle.kappa_max_per_m,
+            v_max: vehicle.v_max_mps,
+            engine: Table::new(&vehicle.engine_ax_max_mps2),
+            // Interpolating between two rows stays within them up to rounding; the factor covers
+            // that rounding, so the shortcut never passes a point the table would fail.
+            engine_floor: lowest * (1.0 - 1e-9),
+            speed_scale: (!gg.speed_scale.is_empty()).then(|| Table::new(&gg.speed_scale)),
+            inv_ax_forward: 1.0 / gg.ax_max_mps2,
+            inv_ax_braking: -1.0 / gg.ax_min_mps2,
+            inv_ay: 1.0 / gg.ay_max_mps2,
+            p: gg.p,
+        }
+    }
+
+    /// Whether apparent longitudinal acceleration `ax` (m/s²) at speed `v` (m/s) exceeds what
+    /// the engine can drive.
+    #[inline]
+    pub fn exceeds_engine(&self, v: f64, ax: f64) -> bool {
+        ax > self.engine_floor && ax > self.engine.at(v)
+    }
+
+    /// Tyre utilisation (1 = on the gg limit) of apparent accelerations `ax`, `ay` (m/s²) at
+    /// speed `v` (m/s) and load factor `load` (g̃/g).
+    #[inline]
+    pub fn utilisation(&self, v: f64, load: f64, ax: f64, ay: f64) -> f64 {
+        let scale = self.speed_scale.as_ref().map_or(1.0, |t| t.at(v));
+        let inv_k = 1.0 / (scale * load.max(0.0));
+        let inv_ax = if ax >= 0.0 { self.inv_ax_forward } else { self.inv_ax_braking };
+        vehicle::power(ax.abs() * inv_ax * inv_k, self.p)
+            + vehicle::power(ay.abs() * self.inv_ay * inv_k, self.p)
+    }
+}
