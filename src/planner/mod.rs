@@ -8,6 +8,8 @@
 
 mod evaluate;
 pub mod fixture;
+mod group;
+mod limits;
 mod polynomial;
 mod prediction;
 mod reference;
@@ -270,8 +272,18 @@ pub fn plan_continuing(
     candidates.x.reserve(config.candidates() * times.len());
     candidates.y.reserve(config.candidates() * times.len());
     let scales = CostScales::default();
+    let mut workspace = group::Workspace::new(vehicle);
     for group in &ends {
-        evaluate::group(reference, vehicle, &times, group, opponents, &scales, &mut candidates);
+        group::evaluate(
+            &mut workspace,
+            reference,
+            vehicle,
+            &times,
+            group,
+            opponents,
+            &scales,
+            &mut candidates,
+        );
     }
     candidates.count = candidates.lon.len();
     for c in 0..candidates.count {
