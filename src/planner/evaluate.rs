@@ -211,7 +211,8 @@ fn check_point(
     if point.v > limits.v_max {
         return Err(Check::Speed);
     }
-    if n > station.road.w_left - clearance || n < clearance - station.road.w_right {
+    let extra = heading_reach(point, vehicle);
+    if n + extra > station.road.w_left - clearance || n - extra < clearance - station.road.w_right {
         return Err(Check::TrackLimits);
     }
     if limits.exceeds_engine(point.v, point.apparent.ax) {
@@ -219,6 +220,14 @@ fn check_point(
     }
     let u = point_utilisation(point, limits);
     if u > 1.0 { Err(Check::Acceleration) } else { Ok(u) }
+}
+
+/// How much further sideways than its half width the footprint reaches at heading χ to the
+/// reference line, m: ½L·|sin χ| + ½W·cos χ − ½W (≥ 0). The clearance covers the half width, so
+/// this is what a car angled to the line adds at its corners.
+pub fn heading_reach(point: &PointKinematics, vehicle: &Vehicle) -> f64 {
+    let [sin_chi, cos_chi] = point.chi;
+    (0.5 * vehicle.length_m * sin_chi.abs() - 0.5 * vehicle.width_m * (1.0 - cos_chi)).max(0.0)
 }
 
 /// How far beyond the clearance a candidate may be at time `t` (s) when its start already is

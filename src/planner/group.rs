@@ -218,11 +218,12 @@ fn point(
         return Err(Check::TrackLimits);
     }
     let p = evaluate::kinematics(st, state, vehicle)?;
+    let corner = evaluate::heading_reach(&p, vehicle);
     let checked = if p.kappa.abs() > limits.kappa_max {
         Err(Check::Curvature)
     } else if p.v > limits.v_max {
         Err(Check::Speed)
-    } else if n > sh.hi || n < sh.lo {
+    } else if n + corner > sh.hi || n - corner < sh.lo {
         Err(Check::TrackLimits)
     } else if limits.exceeds_engine(p.v, p.apparent.ax) {
         Err(Check::Engine)
