@@ -12,6 +12,7 @@ mod setup;
 mod solo;
 pub mod trace;
 mod world;
+pub mod zone;
 
 pub use car::{Car, PredictionKind, Role};
 pub use digest::Digest;

@@ -84,6 +84,17 @@ pub enum End {
     StepLimit,
 }
 
+impl End {
+    /// `distance`, `collision` or `step_limit`.
+    pub fn name(self) -> &'static str {
+        match self {
+            End::Distance => "distance",
+            End::Collision => "collision",
+            End::StepLimit => "step_limit",
+        }
+    }
+}
+
 /// The world: cars, time, what happened, and the running metrics and digest.
 #[derive(Clone, Debug)]
 pub struct World {

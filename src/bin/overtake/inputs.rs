@@ -4,8 +4,9 @@
 use std::path::Path;
 
 use overtake::geometry::SmoothLoop;
-use overtake::planner::WeightSet;
-use overtake::track::{Track, reference};
+use overtake::planner::{PlannerConfig, WeightSet};
+use overtake::sim::{Mode, OpponentKind, Setup};
+use overtake::track::{Track, reference, shipped};
 use overtake::vehicle::Vehicle;
 
 use crate::args::Parsed;
@@ -60,4 +61,49 @@ pub fn weights(list: &str, command: &str) -> Result<WeightSet, Failure> {
             .map_err(|_| Failure::usage(format!("{command}: --weights value `{text}` is not a number")))?;
     }
     WeightSet::from_array(w).map_err(|e| Failure::usage(format!("{command}: --weights: {e}")))
+}
+
+/// A track named by `value`: a file path (its stem becomes the id) or a shipped track's id.
+pub fn track_by_path_or_id(value: &str, command: &str) -> Result<(String, Track), Failure> {
+    let path = Path::new(value);
+    if path.exists() {
+        let track = Track::load(path).map_err(|e| Failure::usage(format!("{command}: --track: {e}")))?;
+        return Ok((shipped::id_from_path(value), track));
+    }
+    match shipped::shipped(value) {
+        Some(Ok(track)) => Ok((value.to_owned(), track)),
+        Some(Err(e)) => Err(Failure::runtime(format!("{command}: shipped track {value}: {e}"))),
+        None => Err(Failure::usage(format!(
+            "{command}: --track `{value}` is neither a file nor a shipped track ({})",
+            shipped::shipped_ids()
+        ))),
+    }
+}
+
+/// The world setup of `track` (id `id`) with the default planner grid.
+pub fn setup(id: &str, track: Track, command: &str) -> Result<std::sync::Arc<Setup>, Failure> {
+    let name = track.name().to_owned();
+    Setup::new(id, track, PlannerConfig::default())
+        .map(std::sync::Arc::new)
+        .map_err(|e| Failure::usage(format!("{command}: {name}: {e}")))
+}
+
+/// A mode name (`nr`, `ag`, `cd`) or `custom` with `weights`.
+pub fn mode(name: &str, weights: Option<&str>, command: &str) -> Result<Mode, Failure> {
+    match (name, weights) {
+        ("custom", Some(list)) => Ok(Mode::Custom(self::weights(list, command)?)),
+        ("custom", None) => {
+            Err(Failure::usage(format!("{command}: --mode custom needs --weights w_rl,w_v,w_a,w_pr,w_c")))
+        }
+        (_, Some(_)) => Err(Failure::usage(format!("{command}: --weights goes with --mode custom"))),
+        (name, None) => Mode::preset(name).ok_or_else(|| {
+            Failure::usage(format!("{command}: --mode `{name}` must be nr, ag, cd or custom"))
+        }),
+    }
+}
+
+/// An opponent kind (`raceline` or `reactive`).
+pub fn opponent_kind(name: &str, command: &str) -> Result<OpponentKind, Failure> {
+    OpponentKind::from_name(name)
+        .ok_or_else(|| Failure::usage(format!("{command}: --opponent `{name}` must be raceline or reactive")))
 }

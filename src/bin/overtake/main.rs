@@ -7,6 +7,8 @@ mod author;
 #[cfg(not(target_arch = "wasm32"))]
 mod bench;
 #[cfg(not(target_arch = "wasm32"))]
+mod campaign_cmd;
+#[cfg(not(target_arch = "wasm32"))]
 mod failure;
 #[cfg(not(target_arch = "wasm32"))]
 mod inputs;
@@ -16,6 +18,8 @@ mod lap;
 mod lap_time;
 #[cfg(not(target_arch = "wasm32"))]
 mod raceline_cmd;
+#[cfg(not(target_arch = "wasm32"))]
+mod run;
 #[cfg(not(target_arch = "wasm32"))]
 mod serve;
 
@@ -32,6 +36,12 @@ commands:
                                                 one car drives one lap with the planner
   bench planner [--grid 15x40] [--relative] [--track FILE] [--runs N] [--json]
                                                 time one planning cycle with one opponent ahead
+  run (--link TEXT | --scenario FILE.json | --track FILE|ID [--mode nr|ag|cd|custom] [--weights W,..]
+      [--opponent raceline|reactive|none] [--gap M] [--offset M] [--ego-s M] [--ego-n M] [--seed N]
+      [--distance M] [--no-respawn]) [--track FILE] [--trace FILE.csv|FILE.json] [--json]
+                                                run one scenario; print its metrics, link and digest
+  campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd [--scenarios N] [--seed N]
+      [--threads N] [--json]                    the paper's Table I for one track and opponent kind
   raceline --track FILE [--vehicle FILE] --out FILE.json
                                                 optimise the raceline, write a track file caching it
   help                                          this text";
@@ -50,6 +60,8 @@ fn main() {
         "lap" => lap::main(rest),
         "bench" => bench::main(rest),
         "raceline" => raceline_cmd::main(rest),
+        "run" => run::main(rest),
+        "campaign" => campaign_cmd::main(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())
