@@ -199,8 +199,11 @@ fn a_continuation_adds_the_previous_plans_speed_profile() {
         }
     }
     assert_eq!(next.candidates.lon[last].eval(0.0), [start.s, start.s_dot, start.s_ddot]);
-    // On a straight at a steady pace the previous plan stays feasible.
-    assert!(next.candidates.failure[last].is_none());
+    // On a straight at a steady pace the previous plan stays feasible where it was checked
+    // before (up to 2.65 s); only its extrapolated last 0.35 s may fail.
+    let times = config.times();
+    let failure = next.candidates.failure[last];
+    assert!(failure.is_none_or(|f| times[f.point] > 3.0 - PLANNING_STEP_S), "{failure:?}");
 }
 
 #[wasm_bindgen_test(unsupported = test)]

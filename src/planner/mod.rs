@@ -47,6 +47,8 @@ pub struct PlannerConfig {
     /// Add a second set of as many candidates whose end speeds are spread narrowly around the
     /// raceline's (−12 to +6 m/s of it), doubling the grid as the TUMRT planner's relative set.
     pub relative: bool,
+    /// The scalings inside the cost terms.
+    pub costs: CostScales,
 }
 
 impl Default for PlannerConfig {
@@ -58,6 +60,7 @@ impl Default for PlannerConfig {
             speed_samples: 40,
             v_end_min_mps: 1.0,
             relative: false,
+            costs: CostScales::default(),
         }
     }
 }
@@ -271,7 +274,7 @@ pub fn plan_continuing(
     let mut candidates = Candidates { points: times.len(), ..Candidates::default() };
     candidates.x.reserve(config.candidates() * times.len());
     candidates.y.reserve(config.candidates() * times.len());
-    let scales = CostScales::default();
+    let scales = config.costs;
     let mut workspace = group::Workspace::new(vehicle);
     for group in &ends {
         group::evaluate(

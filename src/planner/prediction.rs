@@ -1,6 +1,6 @@
 //! Opponent predictions on the planner's time grid (predict-then-plan).
 
-use super::FrenetState;
+use super::{FrenetState, ReferenceLine};
 
 /// An opponent's predicted Frenet positions and speeds at the planner's time points.
 #[derive(Clone, Debug, PartialEq)]
@@ -28,6 +28,36 @@ impl Prediction {
             length_m,
             width_m,
         }
+    }
+
+    /// Speed-profile prediction: along the current lateral offset at the current speed scaled by
+    /// the reference's speed profile, v(s) = v₀·v_ref(s)/v_ref(s₀) (the ratio kept within
+    /// 0.5–2), so an opponent is expected to brake and accelerate where the raceline does
+    /// without knowing its plan. Integrated by the midpoint rule between the time points.
+    pub fn along_profile(
+        state: &FrenetState,
+        times: &[f64],
+        reference: &ReferenceLine,
+        length_m: f64,
+        width_m: f64,
+    ) -> Prediction {
+        let v0 = state.s_dot.max(0.0);
+        let share = v0 / reference.road(state.s).v_ref.max(1.0);
+        let speed = |s: f64| share * reference.road(s).v_ref;
+        let (mut s, mut t_prev) = (state.s, times.first().copied().unwrap_or(0.0));
+        let mut out =
+            Prediction { s: Vec::new(), n: vec![state.n; times.len()], v: Vec::new(), length_m, width_m };
+        for &t in times {
+            let dt = t - t_prev;
+            if dt > 0.0 {
+                let v_mid = speed(s + 0.5 * dt * speed(s).clamp(0.5 * v0, 2.0 * v0));
+                s += dt * v_mid.clamp(0.5 * v0, 2.0 * v0);
+            }
+            t_prev = t;
+            out.s.push(s);
+            out.v.push(speed(s).clamp(0.5 * v0, 2.0 * v0));
+        }
+        out
     }
 
     /// A prediction that follows the opponent's own planned states at the time points.

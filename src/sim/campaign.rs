@@ -82,26 +82,35 @@ pub fn scenario(setup: &Setup, spec: &CampaignSpec, mode: Mode, index: usize) ->
     }
 }
 
-/// Runs the campaign: the metrics of every scenario, mode-major (`[mode][index]`).
-pub fn run(setup: &Arc<Setup>, spec: &CampaignSpec) -> Result<Vec<Vec<Metrics>>, String> {
+/// What one scenario of a campaign gave.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// The ego's metrics.
+    pub metrics: Metrics,
+    /// Digest of the run's state trace.
+    pub digest: String,
+}
+
+/// Runs the campaign: the outcome of every scenario, mode-major (`[mode][index]`).
+pub fn run(setup: &Arc<Setup>, spec: &CampaignSpec) -> Result<Vec<Vec<Outcome>>, String> {
     let jobs: Vec<Scenario> = spec
         .modes
         .iter()
         .flat_map(|&mode| (0..spec.scenarios).map(move |i| (mode, i)))
         .map(|(mode, i)| scenario(setup, spec, mode, i))
         .collect();
-    let run_one = |sc: &Scenario| -> Result<Metrics, String> {
+    let run_one = |sc: &Scenario| -> Result<Outcome, String> {
         let mut world = World::new(Arc::clone(setup), sc)?;
         world.run();
-        Ok(world.metrics)
+        Ok(Outcome { digest: world.digest(), metrics: world.metrics })
     };
-    let results: Vec<Result<Metrics, String>> = if spec.threads <= 1 {
+    let results: Vec<Result<Outcome, String>> = if spec.threads <= 1 {
         jobs.iter().map(run_one).collect()
     } else {
         // Workers take the next job from a shared counter and return (index, result); the
         // results are put back in job order, so the thread count cannot change them.
         let next = AtomicUsize::new(0);
-        let mut indexed: Vec<(usize, Result<Metrics, String>)> = std::thread::scope(|scope| {
+        let mut indexed: Vec<(usize, Result<Outcome, String>)> = std::thread::scope(|scope| {
             let workers: Vec<_> = (0..spec.threads)
                 .map(|_| {
                     scope.spawn(|| {
@@ -123,12 +132,13 @@ pub fn run(setup: &Arc<Setup>, spec: &CampaignSpec) -> Result<Vec<Vec<Metrics>>,
         }
         indexed.into_iter().map(|(_, r)| r).collect()
     };
-    let mut metrics = results.into_iter().collect::<Result<Vec<Metrics>, String>>()?.into_iter();
-    Ok(spec.modes.iter().map(|_| metrics.by_ref().take(spec.scenarios).collect()).collect())
+    let mut outcomes = results.into_iter().collect::<Result<Vec<Outcome>, String>>()?.into_iter();
+    Ok(spec.modes.iter().map(|_| outcomes.by_ref().take(spec.scenarios).collect()).collect())
 }
 
-/// The table row of one mode's scenario metrics.
-pub fn row(mode: &Mode, metrics: &[Metrics]) -> Row {
+/// The table row of one mode's scenario outcomes.
+pub fn row(mode: &Mode, outcomes: &[Outcome]) -> Row {
+    let metrics: Vec<&Metrics> = outcomes.iter().map(|o| &o.metrics).collect();
     let scenarios = metrics.len();
     let collisions = metrics.iter().filter(|m| m.collision).count();
     let times: Vec<f64> = metrics.iter().flat_map(|m| m.overtake_times_s.iter().copied()).collect();

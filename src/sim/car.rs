@@ -12,6 +12,9 @@ use crate::vehicle::Vehicle;
 pub enum PredictionKind {
     /// Constant speed along the current lateral offset.
     ConstantSpeed,
+    /// The current speed scaled by the raceline's speed profile, along the current offset (see
+    /// [`Prediction::along_profile`]).
+    SpeedProfile,
     /// The rest of the other car's last plan, extrapolated by its polynomials past that plan's
     /// horizon (the paper's "fixed future path" of an opponent).
     LastPlan,
@@ -105,9 +108,12 @@ impl Car {
         }
     }
 
-    /// How another car predicts it over `times` (s from now).
-    pub fn prediction(&self, times: &[f64], kind: PredictionKind) -> Prediction {
+    /// How another car, planning on `reference`, predicts it over `times` (s from now).
+    pub fn prediction(&self, times: &[f64], kind: PredictionKind, reference: &ReferenceLine) -> Prediction {
         match (kind, &self.continuation) {
+            (PredictionKind::SpeedProfile, _) => {
+                Prediction::along_profile(&self.state, times, reference, self.length_m, self.width_m)
+            }
             (PredictionKind::LastPlan, Some(c)) => {
                 let states: Vec<FrenetState> = times
                     .iter()

@@ -382,11 +382,12 @@ impl World {
     /// Every other car as car `index` predicts it.
     fn predictions_for(&self, index: usize) -> Vec<Prediction> {
         let times = self.setup.config.times();
+        let reference = self.cars[index].reference(&self.setup);
         self.cars
             .iter()
             .enumerate()
             .filter(|&(j, _)| j != index)
-            .map(|(_, other)| other.prediction(&times, self.setup.prediction))
+            .map(|(_, other)| other.prediction(&times, self.setup.prediction, reference))
             .collect()
     }
 

@@ -1,0 +1,179 @@
+//! The multi-car World on the shipped oval: contacts between steps, overtake timing, respawn,
+//! validation, campaign rows and determinism; natively and in Node (the shipped tracks are built
+//! into the library).
+
+use std::sync::Arc;
+
+use overtake::planner::{PLANNING_STEP_S, PlannerConfig, WeightSet};
+use overtake::sim::campaign::{self, CampaignSpec};
+use overtake::sim::{
+    EgoStart, End, EventKind, Mode, OVERTAKE_AHEAD_M, OpponentKind, OpponentStart, RESPAWN_GAP_RANGE_M,
+    Scenario, Setup, World,
+};
+use overtake::track::shipped;
+use wasm_bindgen_test::wasm_bindgen_test;
+
+fn oval() -> Arc<Setup> {
+    let track = shipped::shipped("oval").unwrap().unwrap();
+    Arc::new(Setup::new("oval", track, PlannerConfig::default()).unwrap())
+}
+
+fn scenario(mode: Mode, opponent: OpponentStart) -> Scenario {
+    Scenario {
+        track: "oval".to_owned(),
+        seed: 7,
+        ego: EgoStart { s_m: 0.0, n_m: 0.0, v_mps: None },
+        mode,
+        opponents: vec![opponent],
+        respawn: true,
+        distance_m: None,
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_fast_car_running_through_a_slow_one_is_caught_between_steps() {
+    let setup = oval();
+    // An ego blind to others (no proximity or collision cost) 25 m behind a car at 5 m/s: it
+    // closes at about 40 m/s, 14 m per step, almost three car lengths.
+    let blind = WeightSet { raceline: 1.0, velocity: 1.0, acceleration: 1.0, proximity: 0.0, collision: 0.0 };
+    let slow = OpponentStart { kind: OpponentKind::Raceline, gap_m: 25.0, n_m: 0.0, v_mps: Some(5.0) };
+    let mut world = World::new(Arc::clone(&setup), &scenario(Mode::Custom(blind), slow)).unwrap();
+    let closing = world.cars[0].state.s_dot - world.cars[1].state.s_dot;
+    assert!(closing * PLANNING_STEP_S > 2.0 * world.cars[0].length_m, "closing at {closing} m/s");
+    world.run();
+    assert_eq!(world.end, Some(End::Collision));
+    let t = world.metrics.collision_time_s.unwrap();
+    let into_step = t - PLANNING_STEP_S * (t / PLANNING_STEP_S).floor();
+    assert!(into_step > 1e-9 && into_step < PLANNING_STEP_S - 1e-9, "contact at {t} s, on a step boundary");
+    let contact = world.events.iter().find(|e| matches!(e.kind, EventKind::Collision { .. })).unwrap();
+    assert_eq!(contact.time_s, t);
+    // The cars stay where they touched: their footprints overlap.
+    let prints: Vec<_> = world.cars.iter().map(|c| c.footprint(world.setup(), &c.state)).collect();
+    assert!(prints[0].overlaps(&prints[1]));
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn overtakes_are_timed_from_the_spawn_and_a_new_opponent_appears_100_m_on() {
+    let setup = oval();
+    // A slow reactive opponent offset to the left: CD passes it, then meets respawned ones.
+    let slow = OpponentStart { kind: OpponentKind::Reactive, gap_m: 30.0, n_m: 2.5, v_mps: Some(25.0) };
+    let mut world = World::new(Arc::clone(&setup), &scenario(Mode::Cd, slow)).unwrap();
+    world.record_trace();
+    world.run();
+    assert_eq!(world.end, Some(End::Distance), "{:?}", world.metrics);
+    let trace = world.trace.as_ref().unwrap();
+    let gap_at = |time: f64, opponent: u32| {
+        let ego = trace.iter().find(|r| r.car == 0 && (r.time_s - time).abs() < 1e-9)?;
+        let opp = trace.iter().find(|r| r.car == opponent && (r.time_s - time).abs() < 1e-9)?;
+        Some(ego.s - opp.s)
+    };
+    let mut spawned_at = [(1u32, 0.0)].to_vec();
+    for event in &world.events {
+        match event.kind {
+            EventKind::Spawn { car } => {
+                spawned_at.push((car, event.time_s));
+                // It appears ahead of the ego within the respawn range.
+                let gap = -gap_at(event.time_s, car).unwrap();
+                assert!((RESPAWN_GAP_RANGE_M.0..=RESPAWN_GAP_RANGE_M.1).contains(&gap), "spawn gap {gap}");
+                let previous = spawned_at[spawned_at.len() - 2].0;
+                let before = event.time_s - PLANNING_STEP_S;
+                assert!(gap_at(before, previous).unwrap() <= 100.0 + 1e-9);
+            }
+            EventKind::Overtake { car, duration_s } => {
+                let spawn = spawned_at.iter().find(|(id, _)| *id == car).unwrap().1;
+                assert!((duration_s - (event.time_s - spawn)).abs() < 1e-9);
+                // 15 m ahead is first reached within the step ending after the event.
+                let step_start = PLANNING_STEP_S * ((event.time_s - 1e-9) / PLANNING_STEP_S).floor();
+                assert!(gap_at(step_start, car).unwrap() < OVERTAKE_AHEAD_M);
+                if let Some(after) = gap_at(step_start + PLANNING_STEP_S, car) {
+                    assert!(after >= OVERTAKE_AHEAD_M);
+                }
+            }
+            _ => {}
+        }
+    }
+    assert!(world.metrics.overtakes() >= 2, "{:?}", world.metrics.overtake_times_s);
+    assert!(spawned_at.len() >= 2, "no respawn: {:?}", world.events);
+    assert_eq!(world.cars.len(), 2);
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn starts_outside_the_track_or_the_lap_are_rejected_naming_the_field() {
+    let setup = oval();
+    let ok = OpponentStart { kind: OpponentKind::Reactive, gap_m: 60.0, n_m: 0.0, v_mps: None };
+    let mut bad = scenario(Mode::Nr, OpponentStart { n_m: 25.0, ..ok });
+    let err = World::new(Arc::clone(&setup), &bad).unwrap_err();
+    assert!(err.contains("opponents[0].n_m is 25") && err.contains("room"), "{err}");
+    bad = scenario(Mode::Nr, ok);
+    bad.ego.s_m = 9000.0;
+    assert!(World::new(Arc::clone(&setup), &bad).unwrap_err().contains("ego.s_m is 9000"));
+    bad = scenario(Mode::Nr, OpponentStart { v_mps: Some(95.0), ..ok });
+    assert!(World::new(Arc::clone(&setup), &bad).unwrap_err().contains("opponents[0].v_mps is 95"));
+    bad = scenario(Mode::Nr, ok);
+    bad.track = "monza".to_owned();
+    assert!(World::new(Arc::clone(&setup), &bad).unwrap_err().contains("track `monza`"));
+}
+
+fn small_campaign(threads: usize) -> (CampaignSpec, Vec<Vec<campaign::Outcome>>) {
+    let setup = oval();
+    let spec = CampaignSpec {
+        scenarios: 3,
+        seed: 11,
+        opponent: OpponentKind::Reactive,
+        modes: vec![Mode::Nr, Mode::Cd],
+        threads,
+    };
+    let outcomes = campaign::run(&setup, &spec).unwrap();
+    (spec, outcomes)
+}
+
+#[test] // threads: native only
+#[cfg(not(target_arch = "wasm32"))]
+fn campaign_results_do_not_depend_on_the_thread_count() {
+    let (_, one) = small_campaign(1);
+    let (_, two) = small_campaign(2);
+    assert_eq!(one, two);
+    // Different scenarios give different runs.
+    assert_ne!(one[0][0].digest, one[0][1].digest);
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn campaign_rows_summarise_the_scenarios() {
+    let (spec, outcomes) = small_campaign(1);
+    for (mode, runs) in spec.modes.iter().zip(&outcomes) {
+        let row = campaign::row(mode, runs);
+        assert_eq!(row.mode, mode.name());
+        assert_eq!(row.scenarios, 3);
+        let collisions = runs.iter().filter(|o| o.metrics.collision).count();
+        assert_eq!(row.collisions, collisions);
+        assert_eq!(row.collision_rate, 100.0 * collisions as f64 / 3.0);
+        let times: Vec<f64> = runs.iter().flat_map(|o| o.metrics.overtake_times_s.clone()).collect();
+        assert_eq!(row.overtakes, times.len());
+        assert_eq!(row.overtakes_per_lap, times.len() as f64 / 3.0);
+        if !times.is_empty() {
+            let mean = times.iter().sum::<f64>() / times.len() as f64;
+            assert!((row.mean_overtake_time_s.unwrap() - mean).abs() < 1e-12);
+        }
+        assert_eq!(row.fallback_steps, runs.iter().map(|o| o.metrics.fallback_steps).sum::<usize>());
+    }
+    // Starts spread over the lap: scenario k starts at k/3 of it.
+    let setup = oval();
+    let third = campaign::scenario(&setup, &spec, Mode::Nr, 1);
+    assert!((third.ego.s_m - setup.ego_reference.length() / 3.0).abs() < 1e-9);
+    let gap = third.opponents[0].gap_m;
+    assert!((campaign::GAP_RANGE_M.0..campaign::GAP_RANGE_M.1).contains(&gap));
+}
+
+/// The digest of the paper's scenario on the oval over 600 m (reactive opponent 60 m ahead, NR):
+/// pinned so a native run, a Node run and the page must all reproduce it bit for bit.
+const OVAL_PAPER_DIGEST: &str = "92ef8a244a4fe62d";
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_paper_scenario_on_the_oval_has_its_golden_digest() {
+    let mut scenario = Scenario::paper("oval", OpponentKind::Reactive, Mode::Nr);
+    scenario.distance_m = Some(600.0);
+    let mut world = World::new(oval(), &scenario).unwrap();
+    world.run();
+    assert_eq!(world.end, Some(End::Distance));
+    assert_eq!(world.digest(), OVAL_PAPER_DIGEST, "steps {}", world.step);
+}
