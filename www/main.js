@@ -1,7 +1,9 @@
 // Page shell: loads the wasm module, wires the controls to the Sandbox and exposes test hooks.
 // All text from files or errors goes through textContent, never innerHTML.
 import init, { Sandbox } from './pkg/overtake.js';
-import { setupClock, setupPlannerControls } from './planner_controls.js';
+import { setupMetricsPanel } from './metrics_panel.js';
+import { setupPlannerControls } from './planner_controls.js';
+import { setupRaceControls } from './race_controls.js';
 
 const $ = (id) => document.getElementById(id);
 const errorBox = $('error');
@@ -27,6 +29,8 @@ async function start() {
   await init();
   const sandbox = new Sandbox($('view'));
   let currentFile = null;
+  // Set once the race controls exist (the first track loads after them).
+  let race = null;
 
   let fraction = 0;
   const render = (f = fraction) => {
@@ -51,6 +55,7 @@ async function start() {
     }
     clearError();
     updateInfo();
+    race?.trackLoaded();
     render(0);
     return true;
   };
@@ -111,14 +116,16 @@ async function start() {
   });
 
   const controls = setupPlannerControls(sandbox, render, $);
+  const updateMetrics = setupMetricsPanel($('metrics'));
   const showStatus = () => {
+    updateMetrics(sandbox.raceMetrics());
     const [time, steps, , , v, count, feasible, fallback] = sandbox.carStatus();
     if (steps === undefined) return;
     $('status').textContent =
       `t ${time.toFixed(2)} s · ${(v * 3.6).toFixed(0)} km/h · ${feasible}/${count} feasible` +
       (fallback ? ' · FALLBACK' : '');
   };
-  const clock = setupClock(sandbox, render, $, showStatus);
+  race = setupRaceControls(sandbox, render, $, showStatus, { show: showError, clear: clearError });
 
   const index = JSON.parse(await fetchText('tracks/index.json'));
   for (const entry of index.tracks) {
@@ -149,9 +156,9 @@ async function start() {
       sandbox.setFollow(on);
       render();
     },
-    pause: () => clock.setPlaying(false),
-    play: () => clock.setPlaying(true),
-    stepOnce: () => clock.stepOnce(),
+    pause: () => race.setPlaying(false),
+    play: () => race.setPlaying(true),
+    stepOnce: () => race.stepOnce(),
     status: () => Array.from(sandbox.carStatus()),
     chosenTrajectory: () => Array.from(sandbox.chosenTrajectory()),
     chosenCandidate: () => sandbox.chosenCandidate(),
@@ -160,6 +167,21 @@ async function start() {
     setMode: (name) => controls.setMode(name),
     setWeights: (values) => controls.setWeights(values),
     weights: () => Array.from(sandbox.weights()),
+    // The race: {step, time_s, digest} (plus end), the metrics object, the scenario link.
+    state: () => sandbox.raceState(),
+    metrics: () => sandbox.raceMetrics(),
+    link: () => sandbox.scenarioLink(),
+    scenario: () => sandbox.scenarioForm(),
+    // Promise: resolves to the new state, rejects with the error (message names the field).
+    setScenario: (values) => race.setScenario(values),
+    // Promise of {digest, collision, overtakes, ...}: the scenario from its start to its end.
+    runToEnd: () => race.runToEnd(),
+    reset: () => race.reset(),
+    setSpeed: (value) => race.setSpeed(value),
+    // CSS-pixel centres [x0, y0, ...] of the opponents as last drawn.
+    opponentProbe: () => Array.from(sandbox.opponentProbe()),
+    // CSS-pixel [x, y, r, ...] of the collision markers as last drawn.
+    collisionProbe: () => Array.from(sandbox.collisionProbe()),
   };
   $('loading').hidden = true;
   window.__ready = true;

@@ -1,5 +1,5 @@
-// Planner controls: play/pause/step, mode and the five log-scale weight sliders, fan toggles,
-// and the hover breakdown of a candidate's cost terms. Text goes through textContent only.
+// Planner controls: mode and the five log-scale weight sliders, fan toggles, and the hover
+// breakdown of a candidate's cost terms. Text goes through textContent only.
 
 const TERMS = [
   ['rl', 'w_rl', 'raceline'],
@@ -94,52 +94,4 @@ export function setupPlannerControls(sandbox, render, $) {
     tooltip.hidden = true;
   });
   return { setMode, setWeights, showWeights, describe };
-}
-
-/** Fixed-step clock: the car advances 0.35 s of simulated time per 0.35 s of real time. */
-export function setupClock(sandbox, render, $, onStep) {
-  const STEP_S = 0.35;
-  let playing = true;
-  let carried = 0;
-  let last = null;
-  const play = $('play');
-  const setPlaying = (on) => {
-    playing = on;
-    play.textContent = on ? 'Pause' : 'Play';
-    last = null;
-  };
-  const stepOnce = () => {
-    sandbox.step();
-    carried = 0;
-    onStep();
-    render(0);
-  };
-  play.addEventListener('click', () => setPlaying(!playing));
-  $('step').addEventListener('click', () => {
-    setPlaying(false);
-    stepOnce();
-  });
-  window.addEventListener('keydown', (event) => {
-    const typing = event.target.closest?.('input[type=text], input[type=number], textarea, select');
-    if (event.code === 'Space' && !typing) {
-      event.preventDefault();
-      setPlaying(!playing);
-    }
-  });
-  // Paused, nothing moves: the controls redraw on their own changes, so frames draw nothing.
-  const frame = (now) => {
-    if (playing) {
-      if (last !== null) carried += Math.min((now - last) / 1000, 0.25);
-      last = now;
-      while (carried >= STEP_S) {
-        sandbox.step();
-        carried -= STEP_S;
-        onStep();
-      }
-      render(carried / STEP_S);
-    }
-    requestAnimationFrame(frame);
-  };
-  requestAnimationFrame(frame);
-  return { setPlaying, stepOnce, playing: () => playing };
 }

@@ -1,21 +1,21 @@
-//! The page's live planner: stepping the car, changing its weights (re-planning the current
-//! step), and reading candidates for the hover breakdown.
+//! The page's live planner: stepping the race, changing the ego's weights (re-planning the
+//! current step), and reading the ego's candidates for the hover breakdown.
 
 use glam::DVec2;
 use wasm_bindgen::prelude::*;
 
 use super::Sandbox;
-use crate::planner::{Check, WeightSet};
+use crate::planner::{Check, Plan, WeightSet};
 
 /// How close (CSS px) the pointer must be to a candidate's drawn points to pick it.
 const PICK_RADIUS_CSS_PX: f64 = 8.0;
 
 #[wasm_bindgen]
 impl Sandbox {
-    /// Advances the car one planning step (0.35 s) and plans the next.
+    /// Advances the race one planning step (0.35 s) and plans the next (nothing once it is over).
     pub fn step(&mut self) {
-        if let Some(car) = self.car_mut() {
-            car.advance();
+        if let Some(race) = self.race_mut() {
+            race.world.step();
         }
     }
 
@@ -57,45 +57,46 @@ impl Sandbox {
         self.follow = follow;
     }
 
-    /// `[time_s, steps, s_m, n_m, v_mps, candidates, feasible, fallback (0/1)]` of the car now.
+    /// `[time_s, steps, s_m, n_m, v_mps, candidates, feasible, fallback (0/1)]` of the ego now.
     #[wasm_bindgen(js_name = carStatus)]
     pub fn car_status(&self) -> Vec<f64> {
-        let Some(car) = self.car() else { return Vec::new() };
+        let (Some(race), Some(plan)) = (self.race(), self.ego_plan()) else { return Vec::new() };
+        let state = &race.world.ego().state;
         vec![
-            car.time_s(),
-            car.steps as f64,
-            car.state.s,
-            car.state.n,
-            car.state.speed_on_straight(),
-            car.plan.candidates.count as f64,
-            car.plan.feasible() as f64,
-            f64::from(u8::from(car.plan.fallback.is_some())),
+            race.world.time_s(),
+            race.world.step as f64,
+            state.s,
+            state.n,
+            state.speed_on_straight(),
+            plan.candidates.count as f64,
+            plan.feasible() as f64,
+            f64::from(u8::from(plan.fallback.is_some())),
         ]
     }
 
-    /// Index of the chosen candidate (−1 without a car).
+    /// Index of the ego's chosen candidate (−1 without a race).
     #[wasm_bindgen(js_name = chosenCandidate)]
     pub fn chosen_candidate(&self) -> i32 {
-        self.car().map_or(-1, |c| c.plan.chosen as i32)
+        self.ego_plan().map_or(-1, |p| p.chosen as i32)
     }
 
-    /// The chosen trajectory's points `[x0, y0, x1, y1, ...]`, m.
+    /// The ego's chosen trajectory's points `[x0, y0, x1, y1, ...]`, m.
     #[wasm_bindgen(js_name = chosenTrajectory)]
     pub fn chosen_trajectory(&self) -> Vec<f64> {
-        let Some(car) = self.car() else { return Vec::new() };
-        let c = &car.plan.candidates;
-        let range = car.plan.chosen * c.points..(car.plan.chosen + 1) * c.points;
+        let Some(plan) = self.ego_plan() else { return Vec::new() };
+        let c = &plan.candidates;
+        let range = plan.chosen * c.points..(plan.chosen + 1) * c.points;
         range.flat_map(|i| [c.x[i], c.y[i]]).collect()
     }
 
-    /// The drawn candidate under the CSS-pixel point (`x`, `y`), within 8 px, or −1: the chosen
-    /// trajectory when it is in reach (it is drawn on top), else the nearest.
+    /// The drawn candidate of the ego under the CSS-pixel point (`x`, `y`), within 8 px, or −1:
+    /// the chosen trajectory when it is in reach (it is drawn on top), else the nearest.
     #[wasm_bindgen(js_name = candidateAt)]
     pub fn candidate_at(&self, x: f64, y: f64) -> i32 {
-        let (Some(car), Some(view)) = (self.car(), self.view()) else { return -1 };
+        let (Some(plan), Some(view)) = (self.ego_plan(), self.view()) else { return -1 };
         let target = DVec2::new(x, y) * self.device_pixel_ratio;
         let reach2 = (PICK_RADIUS_CSS_PX * self.device_pixel_ratio).powi(2);
-        let c = &car.plan.candidates;
+        let c = &plan.candidates;
         let distance2 = |i: usize| {
             (0..c.points)
                 .map(|k| {
@@ -104,8 +105,8 @@ impl Sandbox {
                 })
                 .fold(f64::INFINITY, f64::min)
         };
-        if distance2(car.plan.chosen) <= reach2 {
-            return car.plan.chosen as i32;
+        if distance2(plan.chosen) <= reach2 {
+            return plan.chosen as i32;
         }
         let mut best = (reach2, -1);
         for i in (0..c.count).filter(|&i| c.failure[i].is_none() || self.show_infeasible) {
@@ -121,12 +122,12 @@ impl Sandbox {
     /// failed check (0-4, −1 none), failed point]`; empty for an unknown index.
     #[wasm_bindgen(js_name = candidateInfo)]
     pub fn candidate_info(&self, index: usize) -> Vec<f64> {
-        let Some(car) = self.car() else { return Vec::new() };
-        let c = &car.plan.candidates;
+        let Some(plan) = self.ego_plan() else { return Vec::new() };
+        let c = &plan.candidates;
         if index >= c.count {
             return Vec::new();
         }
-        let w = car.plan.weights.as_array();
+        let w = plan.weights.as_array();
         let mut out: Vec<f64> = c.terms[index].as_array().iter().zip(w).map(|(t, w)| t * w).collect();
         let (check, point) = match c.failure[index] {
             Some(f) => {
@@ -141,8 +142,8 @@ impl Sandbox {
     /// Device-pixel position `[x, y]` of point `point` of candidate `index` as drawn.
     #[wasm_bindgen(js_name = candidatePointPx)]
     pub fn candidate_point_px(&self, index: usize, point: usize) -> Vec<f64> {
-        let (Some(car), Some(view)) = (self.car(), self.view()) else { return Vec::new() };
-        let c = &car.plan.candidates;
+        let (Some(plan), Some(view)) = (self.ego_plan(), self.view()) else { return Vec::new() };
+        let c = &plan.candidates;
         if index >= c.count || point >= c.points {
             return Vec::new();
         }
@@ -154,9 +155,13 @@ impl Sandbox {
 impl Sandbox {
     fn apply_weights(&mut self, weights: WeightSet) {
         self.weights = weights;
-        if let Some(car) = self.car_mut() {
-            car.weights = weights;
-            car.replan();
+        if let Some(race) = self.race_mut() {
+            race.set_ego_weights(weights);
         }
+    }
+
+    /// The ego's current plan.
+    fn ego_plan(&self) -> Option<&Plan> {
+        self.ego().and_then(|c| c.plan.as_ref())
     }
 }

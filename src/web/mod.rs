@@ -1,25 +1,32 @@
-//! The wasm-bindgen API the page calls: load tracks, size the canvas, draw.
+//! The wasm-bindgen API the page calls: load tracks, size the canvas, draw, race.
 //!
-//! A thin shell over the library: parsing and geometry live in `track`, the drawing in
-//! [`render`]. Errors come back to JavaScript as `Error` objects whose message names the
-//! file, line and column; a failed load leaves the current track untouched.
+//! A thin shell over the library: parsing and geometry live in `track`, the simulation in
+//! `sim`, the drawing in [`render`], [`render_plan`] and [`render_race`]. Errors come back to
+//! JavaScript as `Error` objects whose message names the file, line and column (or the scenario
+//! field); a failed load leaves the current track untouched.
 
 mod bench;
 mod driving;
+mod race;
 mod render;
 mod render_plan;
+mod render_race;
+
+use std::cell::Cell;
+use std::sync::Arc;
 
 use glam::DVec2;
 use wasm_bindgen::prelude::*;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 use crate::geometry::SmoothLoop;
-use crate::planner::{PlannerConfig, ReferenceLine, WeightSet};
-use crate::sim::SoloCar;
+use crate::planner::{PlannerConfig, WeightSet};
+use crate::sim::{Car, Setup};
 use crate::track::speed_profile::{self, SpeedProfile};
-use crate::track::{Track, reference};
+use crate::track::{Track, shipped};
 use crate::vehicle::Vehicle;
 use crate::view::ViewTransform;
+use race::Race;
 pub use render::Theme;
 
 /// Free canvas border around the drawn track, CSS pixels.
@@ -45,8 +52,8 @@ struct Loaded {
     /// Bounding box of the edges, m.
     bounds: crate::geometry::Bounds,
     raceline: Result<RacelineView, String>,
-    /// The ego driving alone on the raceline's reference line (none without a raceline).
-    car: Option<SoloCar>,
+    /// The race on this track (none without a raceline).
+    race: Option<Race>,
 }
 
 /// The sandbox behind one canvas: the loaded track and how it is drawn.
@@ -63,8 +70,10 @@ pub struct Sandbox {
     show_infeasible: bool,
     /// Camera follows the car (else the whole track is shown).
     follow: bool,
-    /// Weights the car plans with (kept across track changes).
+    /// Weights the ego plans with (kept across track changes).
     weights: WeightSet,
+    /// The step fraction last drawn, so probes report where things are on screen.
+    fraction: Cell<f64>,
 }
 
 #[wasm_bindgen]
@@ -89,26 +98,29 @@ impl Sandbox {
             show_infeasible: false,
             follow: true,
             weights: WeightSet::NR,
+            fraction: Cell::new(0.0),
         })
     }
 
     /// Parses `text` (project JSON or racetrack-database CSV) labelled `file` and makes it the
-    /// current track. On error the current track stays and the error names file, line, column.
+    /// current track, with the default race on it (the ego at s = 0 with the current weights,
+    /// one reactive opponent 60 m ahead). The track's id in scenarios is the file's stem. On
+    /// error the current track stays and the error names file, line, column.
     #[wasm_bindgen(js_name = loadTrack)]
     pub fn load_track(&mut self, file: &str, text: &str) -> Result<(), JsError> {
         let track = Track::parse(file, text).map_err(|e| JsError::new(&e.to_string()))?;
-        // One raceline loop serves both the drawing (full-limit speeds) and the planner.
-        let path = reference::raceline_offsets(&track, &self.vehicle)
-            .map(|(offsets, _)| reference::raceline_loop(&track, &offsets))
-            .map_err(|e| e.to_string());
-        let raceline = path.as_ref().map(|p| raceline_view(&track, &self.vehicle, p)).map_err(Clone::clone);
-        let car = path.ok().map(|p| {
-            let line = ReferenceLine::along(p, &track, &self.vehicle);
-            SoloCar::new(line, self.vehicle.clone(), PlannerConfig::default(), self.weights, 0.0)
-        });
+        // The setup optimises the raceline once; its reference line serves both the drawing
+        // (full-limit speeds) and every car's planner.
+        let setup =
+            Setup::new(&shipped::id_from_path(file), track.clone(), PlannerConfig::default()).map(Arc::new);
+        let raceline = setup.as_ref().map(|s| raceline_view(&track, &self.vehicle, s.ego_reference.line()));
+        let race = match &setup {
+            Ok(setup) => Some(Race::paper(Arc::clone(setup), self.weights).map_err(|e| JsError::new(&e))?),
+            Err(_) => None,
+        };
         let edges = [track.left_edge(), track.right_edge()];
         let bounds = track.bounds();
-        self.loaded = Some(Loaded { track, edges, bounds, raceline, car });
+        self.loaded = Some(Loaded { track, edges, bounds, raceline: raceline.map_err(Clone::clone), race });
         Ok(())
     }
 
@@ -161,9 +173,12 @@ impl Sandbox {
         self.show_raceline = show;
     }
 
-    /// Draws the current track, the car `fraction` (0..1) of the way through its current
-    /// step, and its candidate fan (or only the background before the first load).
+    /// Draws the current track, the cars `fraction` (0..1) of the way through the current
+    /// step, the interaction zones, the ego's candidate fan, the opponents' predictions and any
+    /// collision (or only the background before the first load).
     pub fn render(&self, fraction: f64) {
+        let fraction = if fraction.is_finite() { fraction.clamp(0.0, 1.0) } else { 0.0 };
+        self.fraction.set(fraction);
         render::clear(&self.ctx, self.size_px(), self.theme);
         if let (Some(loaded), Some(view)) = (self.loaded.as_ref(), self.view()) {
             render::track(
@@ -184,9 +199,16 @@ impl Sandbox {
                     self.theme,
                 );
             }
-            if let Some(car) = self.car() {
-                render_plan::fan(&self.ctx, &car.plan, &view, self.device_pixel_ratio, self.show_infeasible);
-                render_plan::car(&self.ctx, car, fraction.clamp(0.0, 1.0), &view, self.device_pixel_ratio);
+            if let Some(race) = self.race() {
+                let dpr = self.device_pixel_ratio;
+                render_race::zones(&self.ctx, race, fraction, &view);
+                if let Some(plan) = &race.world.ego().plan {
+                    render_plan::fan(&self.ctx, plan, &view, dpr, self.show_infeasible);
+                }
+                // Opponents and the ego over the fan and predictions, so each body shows whole.
+                render_race::predictions(&self.ctx, race, &view, dpr);
+                render_race::cars(&self.ctx, race, fraction, &view, dpr);
+                render_race::collisions(&self.ctx, race, &view, dpr);
             }
         }
     }
@@ -237,22 +259,28 @@ impl Sandbox {
         DVec2::new(f64::from(self.canvas.width()), f64::from(self.canvas.height()))
     }
 
-    fn car(&self) -> Option<&SoloCar> {
-        self.loaded.as_ref().and_then(|l| l.car.as_ref())
+    fn race(&self) -> Option<&Race> {
+        self.loaded.as_ref().and_then(|l| l.race.as_ref())
     }
 
-    fn car_mut(&mut self) -> Option<&mut SoloCar> {
-        self.loaded.as_mut().and_then(|l| l.car.as_mut())
+    fn race_mut(&mut self) -> Option<&mut Race> {
+        self.loaded.as_mut().and_then(|l| l.race.as_mut())
+    }
+
+    /// The ego, when there is a race.
+    fn ego(&self) -> Option<&Car> {
+        self.race().map(|r| r.world.ego())
     }
 
     fn view(&self) -> Option<ViewTransform> {
         let bounds = self.loaded.as_ref()?.bounds;
         let margin = MARGIN_CSS_PX * self.device_pixel_ratio;
         if self.follow
-            && let Some(car) = self.car()
+            && let Some(race) = self.race()
         {
-            let centre =
-                car.reference.line().to_cartesian(crate::geometry::Frenet { s: car.state.s, n: car.state.n });
+            let car = race.world.ego();
+            let line = race.world.setup().ego_reference.line();
+            let centre = line.to_cartesian(crate::geometry::Frenet { s: car.state.s, n: car.state.n });
             let half = DVec2::splat(FOLLOW_HALF_SPAN_M);
             let around = crate::geometry::Bounds { min: centre - half, max: centre + half };
             return Some(ViewTransform::fit(around, self.size_px(), margin));

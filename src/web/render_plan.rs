@@ -1,11 +1,9 @@
-//! Drawing a plan: the candidate fan coloured by cost, the chosen trajectory, and the car.
+//! Drawing a plan: the candidate fan coloured by cost and the chosen trajectory.
 
 use glam::DVec2;
 use web_sys::CanvasRenderingContext2d;
 
-use crate::geometry::Frenet;
-use crate::planner::{PLANNING_STEP_S, Plan};
-use crate::sim::SoloCar;
+use crate::planner::Plan;
 use crate::view::ViewTransform;
 
 /// Colour steps of the fan: each step's candidates are stroked as one path, so a frame makes
@@ -70,34 +68,5 @@ pub fn fan(
     ctx.set_line_width(3.5 * dpr);
     ctx.begin_path();
     trace_candidate(ctx, plan, plan.chosen, view);
-    ctx.stroke();
-}
-
-/// Draws the car as an oriented rectangle `fraction` of the way through its current step.
-pub fn car(ctx: &CanvasRenderingContext2d, car: &SoloCar, fraction: f64, view: &ViewTransform, dpr: f64) {
-    let line = car.reference.line();
-    let at = |t: f64| {
-        let st = car.plan.state_at(t);
-        line.to_cartesian(Frenet { s: st.s, n: st.n })
-    };
-    let t = fraction * PLANNING_STEP_S;
-    let (p, ahead) = (at(t), at(t + 0.05));
-    let dir = (ahead - p).normalize_or(DVec2::X);
-    let (half_l, half_w) = (0.5 * car.vehicle.length_m, 0.5 * car.vehicle.width_m);
-    let corners = [(half_l, half_w), (half_l, -half_w), (-half_l, -half_w), (-half_l, half_w)];
-    ctx.begin_path();
-    for (k, (a, b)) in corners.iter().enumerate() {
-        let q = view.to_px(p + dir * *a + dir.perp() * *b);
-        if k == 0 {
-            ctx.move_to(q.x, q.y);
-        } else {
-            ctx.line_to(q.x, q.y);
-        }
-    }
-    ctx.close_path();
-    ctx.set_fill_style_str("#0f766e");
-    ctx.fill();
-    ctx.set_stroke_style_str("#ffffff");
-    ctx.set_line_width(dpr);
     ctx.stroke();
 }

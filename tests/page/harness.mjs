@@ -10,7 +10,8 @@ import { chromium } from 'playwright-core';
 
 export const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
 export const SCREENSHOTS = join(ROOT, 'target/page-screenshots');
-const BIN = process.env.OVERTAKE_BIN ?? join(ROOT, 'target/debug/overtake');
+/** The `overtake` binary: the server, and the CLI the page tests compare runs with. */
+export const BIN = process.env.OVERTAKE_BIN ?? join(ROOT, 'target/debug/overtake');
 const FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
   '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 
