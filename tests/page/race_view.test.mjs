@@ -1,6 +1,8 @@
 // The page races the World: opponents and their predictions are drawn, the race advances, the
 // scenario controls rebuild it (or refuse bad values and keep it), and a run to the end gives
-// the same digest as the native CLI.
+// the same digest as the native CLI. The CLI is the binary that serves the page (scripts/test
+// builds it in debug, where this crate is optimised too): Rust never reorders or fuses float
+// operations, so a debug, release or wasm build of one run gives one digest.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
@@ -146,6 +148,26 @@ test('runToEnd gives the native CLI digest and leaves the final state on screen'
     assert.ok(colourDistance(samples[0], COLLISION) < 40, `marker pixel ${samples[0]}`);
   }
   await page.screenshot({ path: join(SCREENSHOTS, 'race-end.png') });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a Close Driving lap with overtakes and respawns replays the CLI run too', async () => {
+  const { page, errors } = await openPage(env.context, env.url);
+  // The mode selector sets the scenario's mode: the link and the run from the start use it.
+  await page.selectOption('#mode', 'cd');
+  const link = await page.evaluate(() => window.overtake.link());
+  assert.match(link, /;mode=cd;/);
+  const result = await page.evaluate(() => window.overtake.runToEnd());
+  const cli = JSON.parse(execFileSync(BIN, ['run', '--link', link, '--json'], { cwd: ROOT, encoding: 'utf8' }));
+  assert.equal(result.digest, cli.digest);
+  assert.equal(result.overtakes, cli.overtakes);
+  assert.deepEqual(result.metrics.overtake_times_s, cli.overtake_times_s);
+  assert.equal(result.metrics.lap_time_s, cli.lap_time_s);
+  assert.equal(result.end, cli.end);
+  if (cli.overtakes > 0) {
+    assert.match(await page.textContent('#metrics'), new RegExp(`Overtakes${cli.overtakes} \\(took `));
+  }
   assert.deepEqual(errors, []);
   await page.close();
 });
