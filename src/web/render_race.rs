@@ -75,7 +75,7 @@ pub fn predictions(ctx: &CanvasRenderingContext2d, race: &Race, view: &ViewTrans
     ctx.set_stroke_style_str(PREDICTION_STROKE);
     ctx.set_line_width(2.0 * dpr);
     for car in opponents(race) {
-        let prediction = car.prediction(&times, setup.prediction);
+        let prediction = car.prediction(&times, setup.prediction, &setup.ego_reference);
         ctx.begin_path();
         for (k, (&s, &n)) in prediction.s.iter().zip(&prediction.n).enumerate() {
             let q = view.to_px(line.to_cartesian(Frenet { s, n }));
