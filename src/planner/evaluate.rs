@@ -11,9 +11,13 @@
 //! - c_v = (v − v_ref)², over-speed counted 4× (2× on the difference);
 //! - c_a = (u/u_max)⁸ of tyre utilisation u: negligible at moderate use, steep near the limit
 //!   (the hard check still rejects u > 1);
-//! - c_pr = Σ_opp exp(−k_s·Δs² − k_n·Δn²)·exp(−4(t/T)²), Δs wrapped at the lap;
-//! - c_c = Σ_opp (|Δv| + 1 m/s)/max(t, 0.1 s)² at points where the footprints overlap in the
+//! - c_pr = Σ_opp exp(−k_s·Δs² − k_n·Δn²)·exp(−k_f(t/T)²), Δs wrapped at the lap, with
+//!   k_s = 0.012 1/m², k_n = 0.05 1/m² (σ ≈ 6.5 m along, 3.2 m across: a car alongside counts)
+//!   and k_f = 4;
+//! - c_c = Σ_opp 10·(|Δv| + 1 m/s)/max(t, 0.1 s)² at points where the footprints overlap in the
 //!   Frenet frame (|Δs| < (L₁+L₂)/2 + margin, |Δn| < (W₁+W₂)/2 + margin): soon and fast is worst.
+//!   The factor 10 puts an imminent overlap for AG (w_c = 1) above a few m/s of lost speed, so
+//!   AG still dodges at the last moment while it accepts overlap predicted seconds ahead.
 
 use super::limits::Limits;
 use super::{Check, ReferenceLine, WeightSet};
@@ -30,11 +34,22 @@ pub struct CostScales {
     pub collision_margin_m: f64,
     /// Factor on the squared speed excess above the raceline speed.
     pub overspeed_factor: f64,
+    /// Fade of the proximity term over the horizon: exp(−k·(t/T)²) with this k.
+    pub proximity_fade: f64,
+    /// Scale of the collision term, so its weight meets the others' at comparable size.
+    pub collision_scale: f64,
 }
 
 impl Default for CostScales {
     fn default() -> CostScales {
-        CostScales { proximity_ks: 0.012, proximity_kn: 0.2, collision_margin_m: 0.5, overspeed_factor: 4.0 }
+        CostScales {
+            proximity_ks: 0.012,
+            proximity_kn: 0.05,
+            collision_margin_m: 0.5,
+            overspeed_factor: 4.0,
+            proximity_fade: 4.0,
+            collision_scale: 10.0,
+        }
     }
 }
 

@@ -126,7 +126,7 @@ fn prepare(
             weight: if k == 0 || k == last { 0.5 * dt } else { dt },
             soon2: soon * soon,
         });
-        let fade = libm::exp(-4.0 * (st.t / horizon) * (st.t / horizon));
+        let fade = libm::exp(-scales.proximity_fade * (st.t / horizon) * (st.t / horizon));
         ws.opponents.extend(opponents.iter().map(|opp| {
             let ds = wrapped_gap(opp.s[k] - st.lon[0], lap);
             let reach_s = 0.5 * (vehicle.length_m + opp.length_m) + scales.collision_margin_m;
@@ -248,7 +248,7 @@ fn point(
             c_pr += opp.gaussian * libm::exp(-scales.proximity_kn * dn * dn);
         }
         if opp.overlaps_s && dn.abs() < opp.reach_n {
-            c_c += ((p.v - opp.v).abs() + 1.0) / sh.soon2;
+            c_c += scales.collision_scale * ((p.v - opp.v).abs() + 1.0) / sh.soon2;
         }
     }
     Ok([w * n * n * st.t / horizon, w * c_v, w * u8, w * c_pr, w * c_c])

@@ -72,7 +72,8 @@ impl PlannerConfig {
         (0..self.points).map(|k| self.horizon_s * k as f64 / last).collect()
     }
 
-    /// Number of candidates one plan evaluates.
+    /// Number of candidates one plan evaluates without a previous plan (a continuation of the
+    /// previous plan adds one more lateral set and its own lateral motion).
     pub fn candidates(&self) -> usize {
         self.lateral_samples * self.speed_samples * if self.relative { 2 } else { 1 }
     }

@@ -1,0 +1,57 @@
+//! One World step (0.35 s) with two planning cars: the ego (NR) 30 m behind a reactive
+//! opponent on the shipped Yas Marina layout; plus a single planning cycle in the same run as
+//! the baseline. Native only.
+
+#[cfg(not(target_arch = "wasm32"))]
+mod bench {
+    use std::sync::Arc;
+
+    use criterion::{BatchSize, Criterion};
+    use overtake::planner::{self, PlannerConfig, WeightSet, fixture};
+    use overtake::sim::{Mode, OpponentKind, OpponentStart, Scenario, Setup, World};
+    use overtake::track::shipped;
+
+    pub fn world_step(c: &mut Criterion) {
+        let track = shipped::shipped("yas_marina").unwrap().unwrap();
+        let setup = Arc::new(Setup::new("yas_marina", track, PlannerConfig::default()).unwrap());
+        let mut scenario = Scenario::paper("yas_marina", OpponentKind::Reactive, Mode::Nr);
+        scenario.ego.s_m = fixture::EGO_START_M;
+        scenario.opponents = vec![OpponentStart {
+            kind: OpponentKind::Reactive,
+            gap_m: fixture::OPPONENT_GAP_M,
+            n_m: 0.0,
+            v_mps: None,
+        }];
+        // Step a world already 10 steps in, so both cars have previous plans (the steady state).
+        let mut warm = World::new(Arc::clone(&setup), &scenario).unwrap();
+        for _ in 0..10 {
+            warm.step();
+        }
+        c.bench_function("world step, 2 planning cars (ego NR + reactive opponent)", |b| {
+            b.iter_batched(|| warm.clone(), |mut w| w.step(), BatchSize::SmallInput)
+        });
+        let (ego, prediction) =
+            fixture::one_opponent_ahead(&setup.ego_reference, &setup.ego_vehicle, &setup.config);
+        c.bench_function("baseline: one planning cycle, 600 candidates", |b| {
+            b.iter(|| {
+                planner::plan(
+                    &setup.ego_reference,
+                    &setup.ego_vehicle,
+                    &setup.config,
+                    &ego,
+                    std::slice::from_ref(&prediction),
+                    &WeightSet::NR,
+                )
+                .chosen
+            })
+        });
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+criterion::criterion_group!(benches, bench::world_step);
+#[cfg(not(target_arch = "wasm32"))]
+criterion::criterion_main!(benches);
+
+#[cfg(target_arch = "wasm32")]
+fn main() {}

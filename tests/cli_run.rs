@@ -1,0 +1,158 @@
+//! `overtake run` and `overtake campaign` keep their contracts: JSON fields, the link and digest,
+//! the trace export, and one-line errors with exit code 2 for bad input.
+#![cfg(not(target_arch = "wasm32"))] // spawns the binary: native only
+
+use std::process::{Command, Output};
+
+fn overtake(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_overtake"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// The paper's scenario on the oval over 600 m; tests/world.rs pins its digest for the library
+/// natively and in Node, so the CLI must print the same.
+const OVAL_LINK: &str = "v1.t=oval;seed=1;ego=0,0,-;mode=nr;opp=reactive,60,0,-;respawn=1;dist=600";
+
+#[test]
+fn run_prints_the_contract_fields_and_the_links_digest() {
+    let out = json(&overtake(&["run", "--link", OVAL_LINK, "--json"]));
+    for field in ["link", "digest", "collision", "overtakes", "overtake_times_s", "lap_time_s"] {
+        assert!(!out[field].is_null() || field == "lap_time_s", "{field} missing: {out}");
+    }
+    assert_eq!(out["link"], OVAL_LINK);
+    assert_eq!(out["digest"], "7ae5f0d92465bdbf");
+    assert_eq!(
+        out["overtakes"].as_u64().unwrap() as usize,
+        out["overtake_times_s"].as_array().unwrap().len()
+    );
+    // The same scenario from flags gives the same link and digest.
+    let flags = json(&overtake(&[
+        "run",
+        "--track",
+        "oval",
+        "--mode",
+        "nr",
+        "--opponent",
+        "reactive",
+        "--gap",
+        "60",
+        "--distance",
+        "600",
+        "--json",
+    ]));
+    assert_eq!(flags["link"], OVAL_LINK);
+    assert_eq!(flags["digest"], out["digest"]);
+}
+
+#[test]
+fn run_writes_the_trace_as_csv_and_json() {
+    let dir = std::env::temp_dir().join(format!("overtake-trace-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, js) = (dir.join("t.csv"), dir.join("t.json"));
+    for path in [&csv, &js] {
+        let out = json(&overtake(&["run", "--link", OVAL_LINK, "--trace", path.to_str().unwrap(), "--json"]));
+        assert!(out["steps"].as_u64().unwrap() > 10);
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), overtake::sim::trace::CSV_HEADER);
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert!(rows.iter().all(|r| r.len() == 18));
+    // One row per car per step, ego first, time in 0.35 s steps.
+    assert_eq!(rows[0][1], "0");
+    assert_eq!(rows[1][1], "1");
+    let last_time: f64 = rows.last().unwrap()[0].parse().unwrap();
+    assert!((last_time / 0.35 - (last_time / 0.35).round()).abs() < 1e-9);
+    let parsed: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&js).unwrap()).unwrap();
+    let array = parsed.as_array().unwrap();
+    assert_eq!(array.len(), rows.len());
+    for field in ["time_s", "car", "s", "n", "x", "y", "heading", "v", "a", "mode", "terms", "total"] {
+        assert!(!array[0][field].is_null(), "{field} missing");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn campaign_prints_rows_with_the_contract_fields() {
+    let out = json(&overtake(&[
+        "campaign",
+        "--track",
+        "oval",
+        "--opponent",
+        "reactive",
+        "--modes",
+        "nr,cd",
+        "--scenarios",
+        "2",
+        "--threads",
+        "2",
+        "--json",
+    ]));
+    let rows = out["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    for (row, mode) in rows.iter().zip(["nr", "cd"]) {
+        assert_eq!(row["mode"], mode);
+        assert_eq!(row["scenarios"], 2);
+        for field in ["collision_rate", "overtakes_per_lap", "fallback_steps"] {
+            assert!(row[field].is_number(), "{field}: {row}");
+        }
+        assert!(row.get("mean_overtake_time_s").is_some());
+    }
+    let table = overtake(&[
+        "campaign",
+        "--track",
+        "oval",
+        "--opponent",
+        "raceline",
+        "--modes",
+        "nr",
+        "--scenarios",
+        "1",
+    ]);
+    let text = String::from_utf8_lossy(&table.stdout);
+    assert!(text.contains("| Nominal Racing |") && text.contains("Non-reactive"), "{text}");
+}
+
+#[test]
+fn bad_input_exits_2_with_a_message_naming_it() {
+    for (args, needle) in [
+        (vec!["run", "--link", "v9.t=oval"], "link version `v9`"),
+        (vec!["run", "--link", "v1.t=oval;seed=x;ego=0,0,-;mode=nr;opp=-;respawn=1;dist=-"], "`seed`"),
+        (vec!["run", "--link", OVAL_LINK, "--mode", "cd"], "--mode cannot change a --link"),
+        (vec!["run", "--track", "oval", "--gap", "5000"], "opponents[0].gap_m is 5000"),
+        (vec!["run", "--track", "oval", "--offset", "40"], "opponents[0].n_m is 40"),
+        (vec!["run", "--track", "oval", "--opponent", "ghost"], "--opponent `ghost`"),
+        (vec!["run", "--track", "nowhere"], "neither a file nor a shipped track"),
+        (vec!["run", "--scenario", "/nonexistent/s.json"], "cannot read the file"),
+        (vec!["run"], "give --link TEXT, --scenario FILE or --track"),
+        (vec!["campaign", "--track", "oval", "--opponent", "reactive", "--modes", "nr,xx"], "`xx`"),
+        (
+            vec![
+                "campaign",
+                "--track",
+                "oval",
+                "--opponent",
+                "reactive",
+                "--modes",
+                "nr",
+                "--scenarios",
+                "0",
+            ],
+            "--scenarios 0",
+        ),
+        (vec!["campaign", "--track", "oval", "--modes", "nr"], "--opponent raceline|reactive is required"),
+    ] {
+        let out = overtake(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle) && err.lines().count() == 1, "{args:?}: {err}");
+    }
+}
