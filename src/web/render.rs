@@ -101,8 +101,13 @@ pub fn track(
     ctx.stroke();
 }
 
-fn trace_loop(ctx: &CanvasRenderingContext2d, view: &ViewTransform, points: &[DVec2]) {
-    for (i, &p) in points.iter().enumerate() {
+/// Adds the closed polygon through `points` (world metres) to the current path.
+pub(super) fn trace_loop<'a>(
+    ctx: &CanvasRenderingContext2d,
+    view: &ViewTransform,
+    points: impl IntoIterator<Item = &'a DVec2>,
+) {
+    for (i, &p) in points.into_iter().enumerate() {
         let q = view.to_px(p);
         if i == 0 {
             ctx.move_to(q.x, q.y);

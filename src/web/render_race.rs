@@ -47,15 +47,8 @@ pub fn zones(ctx: &CanvasRenderingContext2d, race: &Race, fraction: f64, view: &
             let s = at(k);
             line.to_cartesian(Frenet { s, n: -reference.road(s).w_right })
         });
-        for (i, p) in left.chain(right).enumerate() {
-            let q = view.to_px(p);
-            if i == 0 {
-                ctx.move_to(q.x, q.y);
-            } else {
-                ctx.line_to(q.x, q.y);
-            }
-        }
-        ctx.close_path();
+        let outline: Vec<DVec2> = left.chain(right).collect();
+        super::render::trace_loop(ctx, view, &outline);
         ctx.fill();
     }
 }
@@ -103,15 +96,7 @@ pub fn cars(ctx: &CanvasRenderingContext2d, race: &Race, fraction: f64, view: &V
 /// Draws one car body: its footprint filled in `fill` with a thin white outline.
 fn body(ctx: &CanvasRenderingContext2d, print: &Footprint, fill: &str, view: &ViewTransform, dpr: f64) {
     ctx.begin_path();
-    for (k, &corner) in print.corners().iter().enumerate() {
-        let q = view.to_px(corner);
-        if k == 0 {
-            ctx.move_to(q.x, q.y);
-        } else {
-            ctx.line_to(q.x, q.y);
-        }
-    }
-    ctx.close_path();
+    super::render::trace_loop(ctx, view, &print.corners());
     ctx.set_fill_style_str(fill);
     ctx.fill();
     ctx.set_stroke_style_str("#ffffff");
