@@ -16,8 +16,9 @@
 //!   and k_f = 4;
 //! - c_c = Σ_opp 10·(|Δv| + 1 m/s)/max(t, 0.1 s)² at points where the footprints overlap in the
 //!   Frenet frame (|Δs| < (L₁+L₂)/2 + margin, |Δn| < (W₁+W₂)/2 + margin): soon and fast is worst.
-//!   The factor 10 puts an imminent overlap for AG (w_c = 1) above a few m/s of lost speed, so
-//!   AG still dodges at the last moment while it accepts overlap predicted seconds ahead.
+//!   The factor 10 makes an overlap 0.1 s ahead cost AG (w_c = 1) about as much as a few m/s
+//!   of lost speed over the horizon, so AG dodges only at the last moment while CD (w_c = 100)
+//!   avoids predicted overlap seconds ahead (calibration runs in the README).
 
 use super::limits::Limits;
 use super::{Check, ReferenceLine, WeightSet};
