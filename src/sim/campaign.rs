@@ -59,8 +59,9 @@ pub struct Row {
 }
 
 /// The `index`-th scenario of a campaign of `count` on `setup`'s track: the ego on the raceline
-/// at s = index·L/count and its target speed; one opponent ahead at a gap and offset drawn from
-/// stream `index` of `seed`; respawn on; one lap.
+/// at s = index·L/count at its target speed or the opponent's, whichever is lower; one opponent
+/// ahead at a gap and offset drawn from stream `index` of `seed`, at its own target speed;
+/// respawn on; one lap.
 pub fn scenario(setup: &Setup, spec: &CampaignSpec, mode: Mode, index: usize) -> Scenario {
     let length = setup.ego_reference.length();
     let mut rng = Rng::stream(spec.seed, index as u64);
@@ -71,10 +72,13 @@ pub fn scenario(setup: &Setup, spec: &CampaignSpec, mode: Mode, index: usize) ->
     let (lo, hi) = (clearance - road.w_right, road.w_left - clearance);
     let n = rng.uniform(OFFSET_RANGE_M.0, OFFSET_RANGE_M.1);
     let n = if lo < hi { n.clamp(lo, hi) } else { 0.0 };
+    // The ego starts no faster than the opponent: a start 20 m behind a car about to brake,
+    // closing at 20 m/s, is a collision no planner can avoid, not a test of one.
+    let v = setup.ego_reference.road(s).v_ref.min(road.v_ref);
     Scenario {
         track: setup.track_id.clone(),
         seed: rng.next_u64(),
-        ego: EgoStart { s_m: s, n_m: 0.0, v_mps: None },
+        ego: EgoStart { s_m: s, n_m: 0.0, v_mps: Some(v) },
         mode,
         opponents: vec![OpponentStart { kind: spec.opponent, gap_m: gap, n_m: n, v_mps: None }],
         respawn: true,
