@@ -15,7 +15,7 @@ use crate::track::{AttitudeTrig, RoadRates};
 use crate::vehicle::{G_MPS2, Vehicle};
 
 /// Smallest apparent vertical load factor used, so limits never vanish over a crest.
-const MIN_LOAD_FACTOR: f64 = 0.05;
+pub(crate) const MIN_LOAD_FACTOR: f64 = 0.05;
 
 /// Apparent accelerations and load at one point.
 #[derive(Clone, Copy, Debug, PartialEq)]

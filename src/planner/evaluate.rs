@@ -100,11 +100,11 @@ pub struct Station {
     /// Road data at s.
     pub road: super::RoadPoint,
     /// sin and cos of pitch and bank.
-    trig: crate::track::AttitudeTrig,
+    pub(super) trig: crate::track::AttitudeTrig,
     /// Road-frame rates along the reference.
-    rates: crate::track::RoadRates,
+    pub(super) rates: crate::track::RoadRates,
     /// 1/ṡ and 1/ṡ², s/m and s²/m² (infinite or meaningless for ṡ ≤ 0, which fails first).
-    inv_s_dot: [f64; 2],
+    pub(super) inv_s_dot: [f64; 2],
 }
 
 impl Station {
@@ -173,7 +173,8 @@ pub(super) fn kinematics_unchecked(station: &Station, lat: [f64; 3], vehicle: &V
     let n2 = (n_ddot - n1 * s_ddot) * inv_s_dot2;
     // With h = √(q² + n'²): cos χ = q/h, sin χ = n'/h and v = ṡ·h, so one square root and one
     // division (of 1/(q·h), giving both 1/q and 1/h) serve the heading, the speed and a_x.
-    let h = libm::sqrt(q * q + n1 * n1);
+    // f64::sqrt is exactly rounded, as libm's, and a single instruction on wasm32 too.
+    let h = (q * q + n1 * n1).sqrt();
     let inv_qh = 1.0 / (q * h);
     let (inv_q, inv_h) = (h * inv_qh, q * inv_qh);
     let tan_chi = n1 * inv_q;

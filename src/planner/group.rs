@@ -7,6 +7,7 @@
 //! buffers live in a [`Workspace`] made once per plan, so no group allocates.
 
 use super::evaluate::{self, CostScales, Station, TRACK_LIMIT_SLACK_M, TermCosts};
+use super::lanes::{self, Coefficients, LANES, Lanes};
 use super::limits::Limits;
 use super::sampling::Group;
 use super::{Candidates, Check, Failure, Prediction, ReferenceLine};
@@ -55,10 +56,8 @@ pub struct Workspace {
     shared: Vec<Shared>,
     /// `opponents[k * count + o]`: opponent o at station k.
     opponents: Vec<Opponent>,
-    /// Per candidate of the current group: the first failed check so far.
-    failure: Vec<Option<Failure>>,
-    /// Per candidate of the current group: the cost integrals so far.
-    terms: Vec<TermCosts>,
+    /// `n[k]`: the lateral offset of every lane of the current chunk at station k, m.
+    n: Vec<Lanes>,
     /// The vehicle's limits, prepared.
     limits: Limits,
 }
@@ -70,8 +69,7 @@ impl Workspace {
             stations: Vec::new(),
             shared: Vec::new(),
             opponents: Vec::new(),
-            failure: Vec::new(),
-            terms: Vec::new(),
+            n: Vec::new(),
             limits: Limits::new(vehicle),
         }
     }
@@ -155,101 +153,159 @@ pub fn evaluate(
 ) {
     prepare(ws, reference, vehicle, times, group, opponents, scales);
     let horizon = times[times.len() - 1];
-    let points = times.len();
-    let lanes = group.lat.len();
-    let first = out.x.len();
-    out.x.resize(first + lanes * points, 0.0);
-    out.y.resize(first + lanes * points, 0.0);
-    ws.failure.clear();
-    ws.failure.resize(lanes, None);
-    ws.terms.clear();
-    ws.terms.resize(lanes, TermCosts::default());
     let count = opponents.len();
-    for (k, (st, sh)) in ws.stations.iter().zip(&ws.shared).enumerate() {
-        let near = &ws.opponents[k * count..(k + 1) * count];
-        for (j, lat) in group.lat.iter().enumerate() {
-            let state = lat.eval(st.t);
-            let n = state[0];
-            out.x[first + j * points + k] = st.pos.x + st.normal.x * n;
-            out.y[first + j * points + k] = st.pos.y + st.normal.y * n;
-            if ws.failure[j].is_some() {
-                continue;
-            }
-            match point(st, sh, k, state, vehicle, &ws.limits, near, scales, horizon) {
-                Ok(costs) => {
-                    let terms = &mut ws.terms[j];
-                    terms.raceline += costs[0];
-                    terms.velocity += costs[1];
-                    terms.acceleration += costs[2];
-                    terms.proximity += costs[3];
-                    terms.collision += costs[4];
-                }
-                Err(check) => ws.failure[j] = Some(Failure { check, point: k }),
+    ws.n.resize(times.len(), [0.0; LANES]);
+    for chunk in group.lat.chunks(LANES) {
+        let coeffs = Coefficients::new(chunk);
+        let mut acc = Accumulator::new(chunk.len());
+        for (k, (st, sh)) in ws.stations.iter().zip(&ws.shared).enumerate() {
+            let lat = coeffs.eval(st.t);
+            ws.n[k] = lat[0];
+            // Failed lanes only need n for their points; once all have failed, so does the chunk.
+            if acc.alive.iter().any(|&a| a != 0) {
+                let near = &ws.opponents[k * count..(k + 1) * count];
+                point(st, sh, k, &lat, vehicle, &ws.limits, near, scales, horizon, &mut acc);
             }
         }
+        // Written once, candidate-major, straight into the reserved vectors.
+        for j in 0..chunk.len() {
+            let stations = ws.stations.iter().zip(&ws.n);
+            out.x.extend(stations.clone().map(|(st, n)| st.pos.x + st.normal.x * n[j]));
+            out.y.extend(stations.map(|(st, n)| st.pos.y + st.normal.y * n[j]));
+            out.failure.push(acc.failure[j]);
+            let t = &acc.terms;
+            out.terms.push(TermCosts {
+                raceline: t[0][j],
+                velocity: t[1][j],
+                acceleration: t[2][j],
+                proximity: t[3][j],
+                collision: t[4][j],
+            });
+        }
     }
-    out.failure.extend_from_slice(&ws.failure);
-    out.terms.extend_from_slice(&ws.terms);
+    let lanes = group.lat.len();
     out.total.resize(out.total.len() + lanes, 0.0);
     out.lon.resize(out.lon.len() + lanes, group.lon);
     out.lat.extend_from_slice(&group.lat);
 }
 
-/// One point of one candidate: the five checks and, when they pass, the weighted cost
-/// increments in [`TermCosts`] order. Point 0 is the start state, fixed by the previous plan:
-/// no candidate can change it, so its checks are not held against any of them.
+/// The running state of the lanes of one chunk.
+struct Accumulator {
+    /// 1 if the lane is a candidate that has passed every check so far, else 0 (unused lanes);
+    /// 64 bits wide to mask f64 lanes.
+    alive: [u64; LANES],
+    /// The first failed check so far.
+    failure: [Option<Failure>; LANES],
+    /// The cost integrals so far, in [`TermCosts`] order.
+    terms: [Lanes; 5],
+}
+
+impl Accumulator {
+    fn new(used: usize) -> Accumulator {
+        Accumulator {
+            alive: std::array::from_fn(|i| u64::from(i < used)),
+            failure: [None; LANES],
+            terms: [[0.0; LANES]; 5],
+        }
+    }
+}
+
+/// One point of every lane: the five checks and, for the lanes still alive that pass them, the
+/// weighted cost increments. Point 0 is the start state, fixed by the previous plan: no
+/// candidate can change it, so its checks (beyond the kinematics being meaningful) are not held
+/// against any of them. All lanes are computed and the checks become codes afterwards, so the
+/// arithmetic runs without branches; the order of the codes is the scalar order of the checks.
 #[allow(clippy::too_many_arguments)] // inlined into the loop; a struct would only rename them
 #[inline(always)]
 fn point(
     st: &Station,
     sh: &Shared,
     k: usize,
-    state: [f64; 3],
+    lat: &[Lanes; 3],
     vehicle: &Vehicle,
     limits: &Limits,
     near: &[Opponent],
     scales: &CostScales,
     horizon: f64,
-) -> Result<[f64; 5], Check> {
-    let n = state[0];
-    // The track-limits test needs only n, so it runs before the (costlier) kinematics and
-    // rejects off-track candidates cheaply.
-    if k > 0 && (n - sh.left).max(sh.right - n).max(0.0) > sh.recovery {
-        return Err(Check::TrackLimits);
-    }
-    let p = evaluate::kinematics(st, state, vehicle)?;
-    let corner = evaluate::heading_reach(&p, vehicle);
-    let checked = if p.kappa.abs() > limits.kappa_max {
-        Err(Check::Curvature)
-    } else if p.v > limits.v_max {
-        Err(Check::Speed)
-    } else if n + corner > sh.hi || n - corner < sh.lo {
-        Err(Check::TrackLimits)
-    } else if limits.exceeds_engine(p.v, p.apparent.ax) {
-        Err(Check::Engine)
-    } else {
-        Ok(())
-    };
-    let u = evaluate::point_utilisation(&p, limits);
-    match checked {
-        Err(check) if k > 0 => return Err(check),
-        _ if k > 0 && u > 1.0 => return Err(Check::Acceleration),
-        _ => {}
-    }
+    acc: &mut Accumulator,
+) {
+    let n = &lat[0];
+    let p = lanes::kinematics(st, lat, vehicle);
+    let engine = limits.exceeds_engine_lanes(&p.v, &p.ax);
+    let u = limits.utilisation_lanes(&p.v, &p.load, &p.ax, &p.ay);
+    let held = k > 0;
+    let no_progress = st.lon[1] <= 0.0;
+    let (half_l, half_w) = (0.5 * vehicle.length_m, 0.5 * vehicle.width_m);
     let w = sh.weight;
-    let dv = p.v - st.road.v_ref;
-    let c_v = if dv > 0.0 { scales.overspeed_factor * dv * dv } else { dv * dv };
-    let u2 = u * u;
-    let u8 = u2 * u2 * u2 * u2;
-    let (mut c_pr, mut c_c) = (0.0, 0.0);
-    for opp in near {
-        let dn = opp.n - n;
-        if opp.gaussian > NEGLIGIBLE {
-            c_pr += opp.gaussian * libm::exp(-scales.proximity_kn * dn * dn);
-        }
-        if opp.overlaps_s && dn.abs() < opp.reach_n {
-            c_c += scales.collision_scale * ((p.v - opp.v).abs() + 1.0) / sh.soon2;
+    // 0: passes; otherwise 1 + the index in Check::ALL. Later assignments win, so the checks
+    // are applied last-tested first. 64-bit codes have the width of the f64 compares they come
+    // from, so the loop vectorises.
+    let mut code = [0u64; LANES];
+    for i in 0..LANES {
+        let n = n[i];
+        let corner = (half_l * p.sin_chi[i].abs() - half_w * (1.0 - p.cos_chi[i])).max(0.0);
+        let off = (n + corner > sh.hi) | (n - corner < sh.lo);
+        let outside = (n - sh.left).max(sh.right - n).max(0.0) > sh.recovery;
+        let mut c = if held & (u[i] > 1.0) { 5 } else { 0 };
+        c = if held & off { 3 } else { c };
+        c = if held & (p.v[i] > limits.v_max) { 2 } else { c };
+        c = if held & (p.kappa[i].abs() > limits.kappa_max) { 1 } else { c };
+        c = if no_progress { 2 } else { c };
+        c = if p.q[i] <= 0.0 { 1 } else { c };
+        code[i] = if held & outside { 3 } else { c };
+    }
+    // The engine check comes after every other but the utilisation, whose code (5) is the only
+    // one above its own, so it is applied afterwards (its table lookup does not vectorise).
+    if held {
+        for i in 0..LANES {
+            code[i] = if engine[i] & ((code[i] == 0) | (code[i] == 5)) { 4 } else { code[i] };
         }
     }
-    Ok([w * n * n * st.t / horizon, w * c_v, w * u8, w * c_pr, w * c_c])
+    let mut costs = [[0.0; LANES]; 5];
+    for i in 0..LANES {
+        let n = n[i];
+        let dv = p.v[i] - st.road.v_ref;
+        let c_v = if dv > 0.0 { scales.overspeed_factor * dv * dv } else { dv * dv };
+        let u2 = u[i] * u[i];
+        let u8 = u2 * u2 * u2 * u2;
+        costs[0][i] = w * n * n * st.t / horizon;
+        costs[1][i] = w * c_v;
+        costs[2][i] = w * u8;
+    }
+    let live: [u64; LANES] = std::array::from_fn(|i| acc.alive[i] & u64::from(code[i] == 0));
+    let (mut c_pr, mut c_c) = ([0.0; LANES], [0.0; LANES]);
+    for opp in near {
+        if opp.gaussian > NEGLIGIBLE {
+            // libm's exp is scalar; it runs only for the lanes that use it.
+            for i in 0..LANES {
+                if live[i] != 0 {
+                    let dn = opp.n - n[i];
+                    c_pr[i] += opp.gaussian * libm::exp(-scales.proximity_kn * dn * dn);
+                }
+            }
+        }
+        if opp.overlaps_s {
+            for i in 0..LANES {
+                let dn = opp.n - n[i];
+                let hit = scales.collision_scale * ((p.v[i] - opp.v).abs() + 1.0) / sh.soon2;
+                c_c[i] += if dn.abs() < opp.reach_n { hit } else { 0.0 };
+            }
+        }
+    }
+    for i in 0..LANES {
+        costs[3][i] = w * c_pr[i];
+        costs[4][i] = w * c_c[i];
+    }
+    // Every cost is ≥ 0 and the sums start at +0, so adding +0 for a dead lane leaves it as is.
+    for (sum, cost) in acc.terms.iter_mut().zip(&costs) {
+        for i in 0..LANES {
+            sum[i] += if live[i] != 0 { cost[i] } else { 0.0 };
+        }
+    }
+    for i in 0..LANES {
+        if acc.alive[i] != 0 && code[i] != 0 {
+            acc.failure[i] = Some(Failure { check: Check::ALL[code[i] as usize - 1], point: k });
+            acc.alive[i] = 0;
+        }
+    }
 }

@@ -3,6 +3,7 @@
 //! gg check instead of a table division plus one per axis. Same limits as
 //! [`Vehicle::engine_ax`] and [`Vehicle::tyre_limits`], equal up to rounding.
 
+use super::lanes::{LANES, Lanes};
 use crate::vehicle::{self, Vehicle};
 
 /// A `[x, y]` table, linear between rows and clamped at both ends, as `(x, y, slope to the
@@ -31,6 +32,25 @@ impl Table {
         // Below the first row and past the last the slope is 0: clamped.
         let [x0, y0, slope] = rows[k];
         y0 + slope * (x - x0)
+    }
+
+    /// [`Table::at`] for every lane. The rows' x increase strictly (the vehicle file is checked),
+    /// so the last row at or below x is the one `at` counts its way to; picking it by comparing
+    /// against every row replaces the gather with selects that vectorise.
+    #[inline(always)]
+    fn at_lanes(&self, x: &Lanes) -> Lanes {
+        let mut out = [0.0; LANES];
+        for (o, &x) in out.iter_mut().zip(x) {
+            let [mut x0, mut y0, mut slope] = self.0[0];
+            for r in &self.0[1..] {
+                let take = r[0] <= x;
+                x0 = if take { r[0] } else { x0 };
+                y0 = if take { r[1] } else { y0 };
+                slope = if take { r[2] } else { slope };
+            }
+            *o = y0 + slope * (x - x0);
+        }
+        out
     }
 }
 
@@ -92,5 +112,53 @@ impl Limits {
         let inv_ax = if ax >= 0.0 { self.inv_ax_forward } else { self.inv_ax_braking };
         vehicle::power(ax.abs() * inv_ax * inv_k, self.p)
             + vehicle::power(ay.abs() * self.inv_ay * inv_k, self.p)
+    }
+
+    /// [`Limits::exceeds_engine`] for every lane. The table is looked up only when some lane is
+    /// above the floor, which few points are.
+    #[inline(always)]
+    pub fn exceeds_engine_lanes(&self, v: &Lanes, ax: &Lanes) -> [bool; LANES] {
+        let mut out = [false; LANES];
+        if ax.iter().any(|&a| a > self.engine_floor) {
+            let table = self.engine.at_lanes(v);
+            for i in 0..LANES {
+                out[i] = ax[i] > self.engine_floor && ax[i] > table[i];
+            }
+        }
+        out
+    }
+
+    /// [`Limits::utilisation`] for every lane, with the same operations in the same order. The
+    /// exponent is tested once for all lanes, not per point; `f64::sqrt` is IEEE-exact like
+    /// `libm::sqrt`, but compiles to the SIMD square root.
+    #[inline(always)]
+    pub fn utilisation_lanes(&self, v: &Lanes, load: &Lanes, ax: &Lanes, ay: &Lanes) -> Lanes {
+        let scale = match &self.speed_scale {
+            Some(t) => t.at_lanes(v),
+            None => [1.0; LANES],
+        };
+        let mut bx = [0.0; LANES];
+        let mut by = [0.0; LANES];
+        for i in 0..LANES {
+            let inv_k = 1.0 / (scale[i] * load[i].max(0.0));
+            let inv_ax = if ax[i] >= 0.0 { self.inv_ax_forward } else { self.inv_ax_braking };
+            bx[i] = ax[i].abs() * inv_ax * inv_k;
+            by[i] = ay[i].abs() * self.inv_ay * inv_k;
+        }
+        let mut u = [0.0; LANES];
+        if self.p == 2.0 {
+            for i in 0..LANES {
+                u[i] = bx[i] * bx[i] + by[i] * by[i];
+            }
+        } else if self.p == 1.5 {
+            for i in 0..LANES {
+                u[i] = bx[i] * bx[i].sqrt() + by[i] * by[i].sqrt();
+            }
+        } else {
+            for i in 0..LANES {
+                u[i] = vehicle::power(bx[i], self.p) + vehicle::power(by[i], self.p);
+            }
+        }
+        u
     }
 }

@@ -9,6 +9,7 @@
 mod evaluate;
 pub mod fixture;
 mod group;
+mod lanes;
 mod limits;
 mod polynomial;
 mod prediction;
@@ -272,9 +273,19 @@ pub fn plan_continuing(
 ) -> Plan {
     let times = config.times();
     let ends = sampling::end_states(reference, vehicle, config, start, continuation);
-    let mut candidates = Candidates { points: times.len(), ..Candidates::default() };
-    candidates.x.reserve(config.candidates() * times.len());
-    candidates.y.reserve(config.candidates() * times.len());
+    // Every vector is sized once, so no group reallocates (and copies) one.
+    let count: usize = ends.iter().map(|g| g.lat.len()).sum();
+    let mut candidates = Candidates {
+        points: times.len(),
+        x: Vec::with_capacity(count * times.len()),
+        y: Vec::with_capacity(count * times.len()),
+        failure: Vec::with_capacity(count),
+        terms: Vec::with_capacity(count),
+        total: Vec::with_capacity(count),
+        lon: Vec::with_capacity(count),
+        lat: Vec::with_capacity(count),
+        ..Candidates::default()
+    };
     let scales = config.costs;
     let mut workspace = group::Workspace::new(vehicle);
     for group in &ends {

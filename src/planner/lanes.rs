@@ -1,0 +1,126 @@
+//! The per-point arithmetic of [`super::evaluate`] for up to [`LANES`] lateral candidates at
+//! once, as fixed-size arrays with one straight-line loop per stage: LLVM turns each loop into
+//! f64x2 SIMD (SSE2 natively, simd128 on wasm32). Every lane does the same IEEE operations in
+//! the same order as the scalar formulas (no FMA, `f64::sqrt` is exactly rounded like
+//! `libm::sqrt`), so results are bit-identical to them and across targets.
+
+use super::Polynomial;
+use super::evaluate::Station;
+use crate::dynamics::MIN_LOAD_FACTOR;
+use crate::vehicle::{G_MPS2, Vehicle};
+
+/// Lateral candidates evaluated together (a group has 15 or 16; more are split).
+pub const LANES: usize = 16;
+
+/// One value per lane.
+pub type Lanes = [f64; LANES];
+
+/// Up to [`LANES`] lateral polynomials, coefficient-major, so one coefficient of every lane
+/// sits in one array.
+pub struct Coefficients {
+    c: [Lanes; 6],
+}
+
+impl Coefficients {
+    /// The polynomials of `lat` (1 to [`LANES`] of them); unused lanes repeat the first, so they
+    /// compute ordinary numbers that are then ignored.
+    pub fn new(lat: &[Polynomial]) -> Coefficients {
+        let mut c = [[0.0; LANES]; 6];
+        for i in 0..LANES {
+            let p = lat.get(i).unwrap_or(&lat[0]);
+            for (row, &ci) in c.iter_mut().zip(&p.c) {
+                row[i] = ci;
+            }
+        }
+        Coefficients { c }
+    }
+
+    /// n, ṅ, n̈ of every lane at `t`, as [`Polynomial::eval`] computes them.
+    #[inline(always)]
+    pub fn eval(&self, t: f64) -> [Lanes; 3] {
+        let [c0, c1, c2, c3, c4, c5] = &self.c;
+        let (mut x, mut v, mut a) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        for i in 0..LANES {
+            x[i] = c0[i] + t * (c1[i] + t * (c2[i] + t * (c3[i] + t * (c4[i] + t * c5[i]))));
+            v[i] = c1[i] + t * (2.0 * c2[i] + t * (3.0 * c3[i] + t * (4.0 * c4[i] + t * 5.0 * c5[i])));
+            a[i] = 2.0 * c2[i] + t * (6.0 * c3[i] + t * (12.0 * c4[i] + t * 20.0 * c5[i]));
+        }
+        [x, v, a]
+    }
+}
+
+/// [`super::PointKinematics`] (the parts the checks and costs use) for every lane, plus q.
+pub struct LaneKinematics {
+    /// 1 − κn: the point is meaningless where it is ≤ 0.
+    pub q: Lanes,
+    /// Speed, m/s.
+    pub v: Lanes,
+    /// sin χ.
+    pub sin_chi: Lanes,
+    /// cos χ.
+    pub cos_chi: Lanes,
+    /// Path curvature, 1/m.
+    pub kappa: Lanes,
+    /// Apparent ã_x, m/s².
+    pub ax: Lanes,
+    /// Apparent ã_y, m/s².
+    pub ay: Lanes,
+    /// Apparent load factor g̃/g.
+    pub load: Lanes,
+}
+
+/// The kinematics of [`super::evaluate::kinematics_unchecked`] and the apparent accelerations
+/// of [`crate::dynamics::apparent`] for every lane at `st` (meaningless where q ≤ 0 or ṡ ≤ 0,
+/// which the caller tests).
+#[inline(always)]
+pub fn kinematics(st: &Station, lat: &[Lanes; 3], vehicle: &Vehicle) -> LaneKinematics {
+    let [n, n_dot, n_ddot] = lat;
+    let [_, s_dot, s_ddot] = st.lon;
+    let [kappa, dkappa] = st.kappa;
+    let [inv_s_dot, inv_s_dot2] = st.inv_s_dot;
+    let trig = &st.trig;
+    let (sm, cm, sp, cp) = (trig.sin_pitch, trig.cos_pitch, trig.sin_bank, trig.cos_bank);
+    let (rx, ry) = (st.rates.x, st.rates.y);
+    let (drag, mass) = (vehicle.drag_coeff_kg_per_m, vehicle.mass_kg);
+    let mut out = LaneKinematics {
+        q: [0.0; LANES],
+        v: [0.0; LANES],
+        sin_chi: [0.0; LANES],
+        cos_chi: [0.0; LANES],
+        kappa: [0.0; LANES],
+        ax: [0.0; LANES],
+        ay: [0.0; LANES],
+        load: [0.0; LANES],
+    };
+    for i in 0..LANES {
+        let (n, n_dot, n_ddot) = (n[i], n_dot[i], n_ddot[i]);
+        let q = 1.0 - kappa * n;
+        let n1 = n_dot * inv_s_dot;
+        let n2 = (n_ddot - n1 * s_ddot) * inv_s_dot2;
+        let h = (q * q + n1 * n1).sqrt();
+        let inv_qh = 1.0 / (q * h);
+        let (inv_q, inv_h) = (h * inv_qh, q * inv_qh);
+        let tan_chi = n1 * inv_q;
+        let cos_chi = q * inv_h;
+        let sin_chi = n1 * inv_h;
+        let cos2 = cos_chi * cos_chi;
+        let kappa_path =
+            ((n2 + (dkappa * n + kappa * n1) * tan_chi) * cos2 * inv_q + kappa) * cos_chi * inv_q;
+        let v = s_dot * h;
+        let q_dot = -(dkappa * s_dot * n + kappa * n_dot);
+        let ax = (q * s_dot * (q_dot * s_dot + q * s_ddot) + n_dot * n_ddot) * (inv_h * inv_s_dot);
+        let ay = kappa_path * v * v;
+        let (sc, cc) = (sin_chi, cos_chi);
+        let drag_decel = drag * v * v / mass;
+        let vertical = G_MPS2 * cm * cp - (-rx * sc + ry * cc) * s_dot * v;
+        out.q[i] = q;
+        out.v[i] = v;
+        out.sin_chi[i] = sin_chi;
+        out.cos_chi[i] = cos_chi;
+        out.kappa[i] = kappa_path;
+        out.ax[i] = ax + drag_decel + G_MPS2 * (-sm * cc + cm * sp * sc);
+        out.ay[i] = ay + G_MPS2 * (sm * sc + cm * sp * cc);
+        out.load[i] = (vertical / G_MPS2).max(MIN_LOAD_FACTOR);
+    }
+    out
+}
