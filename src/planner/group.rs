@@ -302,10 +302,10 @@ fn point(
             sum[i] += if live[i] != 0 { cost[i] } else { 0.0 };
         }
     }
-    for i in 0..LANES {
-        if acc.alive[i] != 0 && code[i] != 0 {
-            acc.failure[i] = Some(Failure { check: Check::ALL[code[i] as usize - 1], point: k });
-            acc.alive[i] = 0;
+    for ((alive, failure), &code) in acc.alive.iter_mut().zip(&mut acc.failure).zip(&code) {
+        if *alive != 0 && code != 0 {
+            *failure = Some(Failure { check: Check::ALL[code as usize - 1], point: k });
+            *alive = 0;
         }
     }
 }
