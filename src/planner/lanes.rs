@@ -124,3 +124,58 @@ pub fn kinematics(st: &Station, lat: &[Lanes; 3], vehicle: &Vehicle) -> LaneKine
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planner::{ReferenceLine, kinematics as scalar_kinematics};
+    use crate::rng::Rng;
+    use crate::track::shipped;
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    /// The lane loop repeats the scalar formulas for vectorisation; they must agree to the bit,
+    /// on a banked track so the apparent-acceleration terms are exercised too.
+    #[wasm_bindgen_test(unsupported = test)]
+    fn lanes_match_the_scalar_kinematics_bit_for_bit() {
+        let track = shipped::shipped("banked_oval").unwrap().unwrap();
+        let vehicle = Vehicle::ego_preset();
+        let reference = ReferenceLine::for_track(&track, &vehicle).unwrap();
+        let mut rng = Rng::new(3);
+        for _ in 0..20 {
+            let s0 = rng.uniform(0.0, reference.length());
+            let lon =
+                Polynomial::quartic(s0, rng.uniform(20.0, 80.0), rng.uniform(-10.0, 5.0), 50.0, 0.0, 3.0);
+            let st = Station::new(&reference, &lon, rng.uniform(0.1, 3.0));
+            let lat: Vec<Polynomial> = (0..LANES)
+                .map(|_| {
+                    Polynomial::quintic(
+                        rng.uniform(-3.0, 3.0),
+                        rng.uniform(-2.0, 2.0),
+                        0.0,
+                        rng.uniform(-4.0, 4.0),
+                        0.0,
+                        0.0,
+                        3.0,
+                    )
+                })
+                .collect();
+            let lanes = kinematics(&st, &Coefficients::new(&lat).eval(st.t), &vehicle);
+            for (i, p) in lat.iter().enumerate() {
+                let state = p.eval(st.t);
+                assert_eq!(Coefficients::new(&lat).eval(st.t).map(|l| l[i]), state);
+                let k = scalar_kinematics(&st, state, &vehicle).unwrap();
+                let got = [
+                    lanes.v[i],
+                    lanes.sin_chi[i],
+                    lanes.cos_chi[i],
+                    lanes.kappa[i],
+                    lanes.ax[i],
+                    lanes.ay[i],
+                    lanes.load[i],
+                ];
+                let want = [k.v, k.chi[0], k.chi[1], k.kappa, k.apparent.ax, k.apparent.ay, k.apparent.load];
+                assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "lane {i}: {got:?} vs {want:?}");
+            }
+        }
+    }
+}
