@@ -247,6 +247,12 @@ pub fn heading_reach(point: &PointKinematics, vehicle: &Vehicle) -> f64 {
     (0.5 * vehicle.length_m * sin_chi.abs() - 0.5 * vehicle.width_m * (1.0 - cos_chi)).max(0.0)
 }
 
+/// How far the lateral offset `n` (m) lies beyond the band `clearance` (m) inside the edges at
+/// `road`, m (0 inside).
+pub(super) fn track_excess(n: f64, road: &super::RoadPoint, clearance: f64) -> f64 {
+    (n - (road.w_left - clearance)).max(clearance - road.w_right - n).max(0.0)
+}
+
 /// How far beyond the clearance a candidate may be at time `t` (s) when its start already is
 /// (after a fallback, or a start placed there): the start's excess, closing linearly to zero over
 /// the horizon `horizon` (s). Without it every candidate would fail at point 0 and the car could

@@ -108,11 +108,10 @@ fn prepare(
     ws.stations.clear();
     ws.stations.extend(times.iter().map(|&t| Station::new(reference, &group.lon, t)));
     let clearance = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M;
-    let start_excess = group.lat.first().map_or(0.0, |lat| {
-        let st = &ws.stations[0];
-        let n = lat.eval(0.0)[0];
-        (n - (st.road.w_left - clearance)).max(clearance - st.road.w_right - n).max(0.0)
-    });
+    let start_excess = group
+        .lat
+        .first()
+        .map_or(0.0, |lat| evaluate::track_excess(lat.eval(0.0)[0], &ws.stations[0].road, clearance));
     ws.shared.clear();
     ws.opponents.clear();
     let last = times.len() - 1;

@@ -112,6 +112,12 @@ pub struct FrenetState {
 }
 
 impl FrenetState {
+    /// The state at time `t` (s) of the trajectory s = `lon`(t), n = `lat`(t).
+    pub fn along(lon: &Polynomial, lat: &Polynomial, t: f64) -> FrenetState {
+        let ([s, s_dot, s_ddot], [n, n_dot, n_ddot]) = (lon.eval(t), lat.eval(t));
+        FrenetState { s, s_dot, s_ddot, n, n_dot, n_ddot }
+    }
+
     /// Speed ignoring the reference line's curvature, m/s (used for predictions).
     pub fn speed_on_straight(&self) -> f64 {
         libm::hypot(self.s_dot, self.n_dot)
@@ -207,10 +213,7 @@ pub struct Plan {
 impl Plan {
     /// The chosen trajectory's Frenet state at time `t` (s) after the plan's start.
     pub fn state_at(&self, t: f64) -> FrenetState {
-        let c = self.chosen;
-        let [s, s_dot, s_ddot] = self.candidates.lon[c].eval(t);
-        let [n, n_dot, n_ddot] = self.candidates.lat[c].eval(t);
-        FrenetState { s, s_dot, s_ddot, n, n_dot, n_ddot }
+        FrenetState::along(&self.candidates.lon[self.chosen], &self.candidates.lat[self.chosen], t)
     }
 
     /// Number of feasible candidates.

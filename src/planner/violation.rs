@@ -9,8 +9,10 @@
 //! the gg limit on the trajectory it was following, instead of picking one that is feasible for
 //! longer and then far over the limit.
 
-use super::evaluate::TRACK_LIMIT_SLACK_M;
-use super::{Candidates, ReferenceLine, Station, WeightSet, kinematics, recovery_band, utilisation};
+use super::evaluate::{TRACK_LIMIT_SLACK_M, track_excess};
+use super::{
+    Candidates, Polynomial, ReferenceLine, Station, WeightSet, kinematics, recovery_band, utilisation,
+};
 use crate::vehicle::Vehicle;
 
 /// The worst violations of one candidate over its points (point 0, the fixed start, excluded).
@@ -33,20 +35,23 @@ pub fn of_candidate(
     candidates: &Candidates,
     c: usize,
 ) -> Violation {
-    let (lon, lat) = (&candidates.lon[c], &candidates.lat[c]);
-    let horizon = times[times.len() - 1];
+    let stations: Vec<Station> =
+        times.iter().map(|&t| Station::new(reference, &candidates.lon[c], t)).collect();
+    along(&stations, vehicle, &candidates.lat[c])
+}
+
+/// The violations of the lateral motion `lat` over `stations` (its longitudinal profile's
+/// reference data at the plan's times).
+fn along(stations: &[Station], vehicle: &Vehicle, lat: &Polynomial) -> Violation {
+    let horizon = stations[stations.len() - 1].t;
     let clearance = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M;
-    let excess = |n: f64, st: &Station| {
-        (n - (st.road.w_left - clearance)).max(clearance - st.road.w_right - n).max(0.0)
-    };
-    let start_excess = excess(lat.eval(0.0)[0], &Station::new(reference, lon, 0.0));
+    let start_excess = track_excess(lat.eval(0.0)[0], &stations[0].road, clearance);
     let mut worst = Violation::default();
-    for &t in &times[1..] {
-        let st = Station::new(reference, lon, t);
-        let state = lat.eval(t);
-        let track = excess(state[0], &st) - recovery_band(start_excess, t, horizon);
+    for st in &stations[1..] {
+        let state = lat.eval(st.t);
+        let track = track_excess(state[0], &st.road, clearance) - recovery_band(start_excess, st.t, horizon);
         worst.track_m = worst.track_m.max(track);
-        let Ok(point) = kinematics(&st, state, vehicle) else {
+        let Ok(point) = kinematics(st, state, vehicle) else {
             worst.dynamic = f64::INFINITY;
             continue;
         };
@@ -70,8 +75,13 @@ pub fn least_violating(
     candidates: &Candidates,
     weights: &WeightSet,
 ) -> usize {
-    let key = |c: usize| {
-        let v = of_candidate(reference, vehicle, times, candidates, c);
+    // Candidates of one longitudinal profile are stored together: its stations serve them all.
+    let mut stations: Vec<Station> = Vec::new();
+    let mut key = |c: usize| {
+        if c == 0 || candidates.lon[c] != candidates.lon[c - 1] {
+            stations = times.iter().map(|&t| Station::new(reference, &candidates.lon[c], t)).collect();
+        }
+        let v = along(&stations, vehicle, &candidates.lat[c]);
         (v.track_m, v.dynamic, candidates.terms[c].weighted(weights))
     };
     let mut pick = 0;

@@ -45,9 +45,6 @@ pub struct Car {
     pub continuation: Option<Continuation>,
     /// Weights it plans with.
     pub weights: WeightSet,
-    /// Whether it plans against the other cars (the ego and reactive opponents) or ignores them
-    /// (non-reactive opponents: they follow the raceline and speed profile alone).
-    pub reactive: bool,
     /// When it appeared, s.
     pub spawned_at_s: f64,
     /// Whether the ego has got 15 m ahead of it.
@@ -75,12 +72,17 @@ impl Car {
             plan: None,
             continuation: None,
             weights,
-            reactive: role != Role::Opponent(OpponentKind::Raceline),
             spawned_at_s,
             overtaken: false,
             length_m: vehicle.length_m,
             width_m: vehicle.width_m,
         }
+    }
+
+    /// Whether it plans against the other cars (the ego and reactive opponents) or ignores them
+    /// (non-reactive opponents: they follow the raceline and speed profile alone).
+    pub fn reactive(&self) -> bool {
+        self.role != Role::Opponent(OpponentKind::Raceline)
     }
 
     /// Its reference line (the ego's, or the same geometry with the opponent's speed profile).
@@ -115,13 +117,8 @@ impl Car {
                 Prediction::along_profile(&self.state, times, reference, self.length_m, self.width_m)
             }
             (PredictionKind::LastPlan, Some(c)) => {
-                let states: Vec<FrenetState> = times
-                    .iter()
-                    .map(|&t| {
-                        let ([s, s_dot, s_ddot], [n, n_dot, n_ddot]) = (c.lon.eval(t), c.lat.eval(t));
-                        FrenetState { s, s_dot, s_ddot, n, n_dot, n_ddot }
-                    })
-                    .collect();
+                let states: Vec<FrenetState> =
+                    times.iter().map(|&t| FrenetState::along(&c.lon, &c.lat, t)).collect();
                 Prediction::from_states(&states, self.length_m, self.width_m)
             }
             // Before its first step a car has no last plan yet.
@@ -141,7 +138,7 @@ impl Car {
 
     /// Plans the current step against `predictions` (ignored by a non-reactive car).
     pub fn replan(&mut self, setup: &Setup, predictions: &[Prediction]) {
-        let predictions = if self.reactive { predictions } else { &[] };
+        let predictions = if self.reactive() { predictions } else { &[] };
         self.plan = Some(planner::plan_continuing(
             self.reference(setup),
             self.vehicle(setup),

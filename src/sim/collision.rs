@@ -24,9 +24,7 @@ impl Footprint {
     pub fn of(reference: &ReferenceLine, state: &FrenetState, length: f64, width: f64) -> Footprint {
         let p = reference.line().at(state.s);
         let normal = p.normal();
-        let q = 1.0 - p.kappa * state.n;
-        let along = DVec2::new(q * state.s_dot, state.n_dot);
-        let chi = along.try_normalize().unwrap_or(DVec2::X);
+        let chi = heading_to_line(p.kappa, state);
         Footprint {
             centre: p.pos + normal * state.n,
             forward: p.tangent * chi.x + normal * chi.y,
@@ -70,11 +68,16 @@ impl Footprint {
 /// inside): its corners' lateral offsets, n ± ½L·sin χ ± ½W·cos χ, against the room at s.
 pub fn off_track_excess(reference: &ReferenceLine, state: &FrenetState, length: f64, width: f64) -> f64 {
     let road = reference.road(state.s);
-    let q = 1.0 - reference.line().at(state.s).kappa * state.n;
-    let along = DVec2::new(q * state.s_dot, state.n_dot);
-    let chi = along.try_normalize().unwrap_or(DVec2::X);
+    let chi = heading_to_line(reference.line().at(state.s).kappa, state);
     let reach = 0.5 * length * chi.y.abs() + 0.5 * width * chi.x.abs();
     ((state.n + reach) - road.w_left).max(-road.w_right - (state.n - reach)).max(0.0)
+}
+
+/// (cos χ, sin χ) of the heading χ relative to the reference line (curvature `kappa`, 1/m) of a
+/// car in `state`: tan χ = ṅ / ((1 − κn)·ṡ); straight along the line when it is not moving.
+fn heading_to_line(kappa: f64, state: &FrenetState) -> DVec2 {
+    let q = 1.0 - kappa * state.n;
+    DVec2::new(q * state.s_dot, state.n_dot).try_normalize().unwrap_or(DVec2::X)
 }
 
 #[cfg(test)]

@@ -9,7 +9,6 @@ pub mod link;
 mod metrics;
 pub mod scenario;
 mod setup;
-mod solo;
 pub mod trace;
 mod world;
 pub mod zone;
@@ -21,7 +20,6 @@ pub use link::LinkError;
 pub use metrics::Metrics;
 pub use scenario::{EgoStart, Mode, OpponentKind, OpponentStart, Scenario};
 pub use setup::{OPPONENT_ACCELERATION_SHARE, Setup};
-pub use solo::SoloCar;
 pub use world::{
     End, Event, EventKind, MAX_STEPS, MAX_SUB_STEP_S, OVERTAKE_AHEAD_M, RESPAWN_AHEAD_M, RESPAWN_GAP_RANGE_M,
     RESPAWN_OFFSET_RANGE_M, World,

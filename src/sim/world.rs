@@ -394,7 +394,7 @@ impl World {
     /// Plans every planning car from the current states (all see the same snapshot).
     fn replan_all(&mut self) {
         let predictions: Vec<Vec<Prediction>> = (0..self.cars.len())
-            .map(|i| if self.cars[i].reactive { self.predictions_for(i) } else { Vec::new() })
+            .map(|i| if self.cars[i].reactive() { self.predictions_for(i) } else { Vec::new() })
             .collect();
         let setup = Arc::clone(&self.setup);
         for (car, predictions) in self.cars.iter_mut().zip(&predictions) {
