@@ -92,7 +92,7 @@ fn golden_v1_links_keep_decoding() {
 fn scenarios_round_trip_exactly() {
     let (awkward, _) = awkward();
     round_trip(&awkward);
-    for mode in [Mode::Nr, Mode::Ag, Mode::Cd, Mode::Custom(WeightSet::NR)] {
+    for mode in [Mode::Nr, Mode::Ag, Mode::Cd, Mode::Custom(WeightSet::NR), Mode::Rl] {
         for kind in [OpponentKind::Raceline, OpponentKind::Reactive] {
             round_trip(&Scenario::paper("yas_marina", kind, mode));
         }
@@ -192,7 +192,10 @@ fn structural_errors_name_the_field() {
     // Wrong weight counts, an unknown preset, too many opponents.
     assert_rejected(&tampered("1e12,0,500,1e5,1e8", "1,2,3"), &["`mode`: `1,2,3` has 3 values, expected 5"]);
     assert_rejected(&tampered("1e12,0,500,1e5,1e8", "1,2,3,4,5,6"), &["has 6 values, expected 5"]);
-    assert_rejected(&tampered("1e12,0,500,1e5,1e8", "fast"), &["`mode`: `fast` is not nr, ag, cd or five"]);
+    assert_rejected(
+        &tampered("1e12,0,500,1e5,1e8", "fast"),
+        &["`mode`: `fast` is not nr, ag, cd, rl or five"],
+    );
     assert_rejected(&tampered("1e12,0,500,1e5,1e8", "NR"), &["`NR` is not nr"]);
     let five = ["reactive,60,0,-"; 5].join(":");
     assert_rejected(

@@ -66,6 +66,12 @@ pub fn scenario(setup: &Setup, spec: &CampaignSpec, mode: Mode, index: usize) ->
     let length = setup.ego_reference.length();
     let mut rng = Rng::stream(spec.seed, index as u64);
     let s = length * index as f64 / spec.scenarios.max(1) as f64;
+    scenario_at(setup, s, spec.opponent, mode, &mut rng)
+}
+
+/// A scenario with the ego at `s` (m) and one opponent of `kind` ahead, its gap (20–80 m) and
+/// lateral offset (±2 m, within the room) drawn from `rng`, respawn on, one lap.
+pub fn scenario_at(setup: &Setup, s: f64, kind: OpponentKind, mode: Mode, rng: &mut Rng) -> Scenario {
     let gap = rng.uniform(GAP_RANGE_M.0, GAP_RANGE_M.1);
     let road = setup.opponent_reference.road(s + gap);
     let clearance = setup.opponent_vehicle.clearance_m();
@@ -80,7 +86,7 @@ pub fn scenario(setup: &Setup, spec: &CampaignSpec, mode: Mode, index: usize) ->
         seed: rng.next_u64(),
         ego: EgoStart { s_m: s, n_m: 0.0, v_mps: Some(v) },
         mode,
-        opponents: vec![OpponentStart { kind: spec.opponent, gap_m: gap, n_m: n, v_mps: None }],
+        opponents: vec![OpponentStart { kind, gap_m: gap, n_m: n, v_mps: None }],
         respawn: true,
         distance_m: None,
     }

@@ -15,7 +15,7 @@
 //! | `t` | track id |
 //! | `seed` | the seed, a decimal `u64` |
 //! | `ego` | `s,n,v`: start arc length, lateral offset and speed |
-//! | `mode` | `nr`, `ag`, `cd`, or five custom weights `w_rl,w_v,w_a,w_pr,w_c` |
+//! | `mode` | `nr`, `ag`, `cd`, `rl` (the RL behaviour selector), or five custom weights `w_rl,w_v,w_a,w_pr,w_c` |
 //! | `opp` | `-` (none) or up to four opponents separated by `:`, each `kind,gap,n,v` with `kind` `raceline` or `reactive` |
 //! | `respawn` | `1` or `0` |
 //! | `dist` | distance in m, or `-` for one lap |
@@ -271,7 +271,7 @@ pub mod v1 {
                     "mode".to_owned(),
                     None,
                     Some(mode),
-                    "is not nr, ag, cd or five weights w_rl,w_v,w_a,w_pr,w_c",
+                    "is not nr, ag, cd, rl or five weights w_rl,w_v,w_a,w_pr,w_c",
                 ));
             }
             None => {

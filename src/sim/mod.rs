@@ -8,6 +8,7 @@ mod lap;
 pub mod link;
 mod metrics;
 pub mod scenario;
+mod selector;
 mod setup;
 pub mod trace;
 mod world;
@@ -19,6 +20,7 @@ pub use lap::{LapResult, drive_lap};
 pub use link::LinkError;
 pub use metrics::Metrics;
 pub use scenario::{EgoStart, Mode, OpponentKind, OpponentStart, Scenario};
+pub use selector::WeightSelector;
 pub use setup::{OPPONENT_ACCELERATION_SHARE, Setup};
 pub use world::{
     End, Event, EventKind, MAX_STEPS, MAX_SUB_STEP_S, OVERTAKE_AHEAD_M, RESPAWN_AHEAD_M, RESPAWN_GAP_RANGE_M,

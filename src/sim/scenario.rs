@@ -64,6 +64,9 @@ pub enum Mode {
     Cd,
     /// A user-given weight set.
     Custom(WeightSet),
+    /// The RL behaviour selector picks a set from its library every step (the World needs a
+    /// [`super::WeightSelector`]; until it has chosen, the ego plans with NR's weights).
+    Rl,
 }
 
 impl Mode {
@@ -74,22 +77,25 @@ impl Mode {
             Mode::Ag => WeightSet::AG,
             Mode::Cd => WeightSet::CD,
             Mode::Custom(w) => *w,
+            Mode::Rl => WeightSet::NR,
         }
     }
 
-    /// Short name: `nr`, `ag`, `cd` or `custom`.
+    /// Short name: `nr`, `ag`, `cd`, `custom` or `rl`.
     pub fn name(&self) -> &'static str {
         match self {
             Mode::Nr => "nr",
             Mode::Ag => "ag",
             Mode::Cd => "cd",
             Mode::Custom(_) => "custom",
+            Mode::Rl => "rl",
         }
     }
 
-    /// The preset named `name` (`nr`, `ag`, `cd`); custom sets have no name.
+    /// The mode named `name` (`nr`, `ag`, `cd`, `rl`); custom sets have no name.
     pub fn preset(name: &str) -> Option<Mode> {
         match name {
+            "rl" => Some(Mode::Rl),
             "nr" => Some(Mode::Nr),
             "ag" => Some(Mode::Ag),
             "cd" => Some(Mode::Cd),

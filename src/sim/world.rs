@@ -9,7 +9,8 @@ use super::car::{Car, Role};
 use super::collision::{Footprint, off_track_excess};
 use super::digest::Digest;
 use super::metrics::Metrics;
-use super::scenario::{OpponentKind, OpponentStart, Scenario};
+use super::scenario::{Mode, OpponentKind, OpponentStart, Scenario};
+use super::selector::WeightSelector;
 use super::setup::Setup;
 use super::trace::TraceRow;
 use crate::planner::{FrenetState, PLANNING_STEP_S, Prediction, WeightSet};
@@ -112,17 +113,54 @@ pub struct World {
     pub end: Option<End>,
     /// The state trace, when recording (see [`World::record_trace`]).
     pub trace: Option<Vec<TraceRow>>,
+    /// The index in the selector's library of the set the ego's current plan was made with
+    /// (mode `rl`).
+    pub selection: Option<usize>,
     rng: Rng,
     digest: Digest,
     next_id: u32,
     distance_m: f64,
     ego_start_s: f64,
+    selector: Option<Arc<dyn WeightSelector>>,
+    /// The caller plans the ego before each step ([`World::driven`]).
+    driven: bool,
+    ego_planned: bool,
 }
 
 impl World {
     /// The world of `scenario` on `setup`'s track, with every car planned once. Errors name the
-    /// scenario field (a start outside the track's room, a speed above the car's maximum).
+    /// scenario field (a start outside the track's room, a speed above the car's maximum; mode
+    /// `rl` without a selector).
     pub fn new(setup: Arc<Setup>, scenario: &Scenario) -> Result<World, String> {
+        if scenario.mode == Mode::Rl {
+            return Err("mode is rl, but no policy was given to select the weights".to_owned());
+        }
+        World::build(setup, scenario, None, false)
+    }
+
+    /// As [`World::new`], with `selector` choosing the ego's weights at every step (mode `rl`;
+    /// any other mode's weights are replaced by the selector's too).
+    pub fn with_selector(
+        setup: Arc<Setup>,
+        scenario: &Scenario,
+        selector: Arc<dyn WeightSelector>,
+    ) -> Result<World, String> {
+        World::build(setup, scenario, Some(selector), false)
+    }
+
+    /// As [`World::new`], but the caller gives the ego's weights before every step with
+    /// [`World::plan_ego`] (an RL environment's action); a step without it keeps the last ones.
+    /// The opponents are planned; the ego is not yet.
+    pub fn driven(setup: Arc<Setup>, scenario: &Scenario) -> Result<World, String> {
+        World::build(setup, scenario, None, true)
+    }
+
+    fn build(
+        setup: Arc<Setup>,
+        scenario: &Scenario,
+        selector: Option<Arc<dyn WeightSelector>>,
+        driven: bool,
+    ) -> Result<World, String> {
         scenario.validate()?;
         if scenario.track != setup.track_id {
             return Err(format!(
@@ -150,6 +188,10 @@ impl World {
             next_id: 1,
             distance_m: scenario.distance_m.unwrap_or(length),
             ego_start_s: ego_s,
+            selection: None,
+            selector,
+            driven,
+            ego_planned: false,
             setup,
         };
         for (i, o) in scenario.opponents.iter().enumerate() {
@@ -209,12 +251,21 @@ impl World {
         let predictions = self.predictions_for(0);
         let setup = Arc::clone(&self.setup);
         self.cars[0].replan(&setup, &predictions);
+        self.ego_planned = true;
+    }
+
+    /// Plans the ego's current step with `weights` (a [`World::driven`] world's action).
+    pub fn plan_ego(&mut self, weights: WeightSet) {
+        self.set_ego_weights(weights);
     }
 
     /// Advances 0.35 s (nothing once the scenario is over).
     pub fn step(&mut self) {
         if self.end.is_some() {
             return;
+        }
+        if self.driven && !self.ego_planned {
+            self.set_ego_weights(self.cars[0].weights);
         }
         self.metrics.fallback_steps +=
             usize::from(self.cars[0].plan.as_ref().is_some_and(|p| p.fallback.is_some()));
@@ -391,15 +442,22 @@ impl World {
             .collect()
     }
 
-    /// Plans every planning car from the current states (all see the same snapshot).
+    /// Plans every planning car from the current states (all see the same snapshot); a
+    /// selector first picks the ego's weights, and a driven world leaves the ego to its caller.
     fn replan_all(&mut self) {
         let predictions: Vec<Vec<Prediction>> = (0..self.cars.len())
             .map(|i| if self.cars[i].reactive() { self.predictions_for(i) } else { Vec::new() })
             .collect();
+        if let Some((index, weights)) = self.selector.as_ref().map(|s| s.select(self)) {
+            self.selection = Some(index);
+            self.cars[0].weights = weights;
+        }
         let setup = Arc::clone(&self.setup);
-        for (car, predictions) in self.cars.iter_mut().zip(&predictions) {
+        let skip = usize::from(self.driven);
+        for (car, predictions) in self.cars.iter_mut().zip(&predictions).skip(skip) {
             car.replan(&setup, predictions);
         }
+        self.ego_planned = !self.driven;
     }
 
     /// Adds every car's row at the current step to the trace.

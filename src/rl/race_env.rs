@@ -1,0 +1,172 @@
+//! The racing environment over the World: each step the agent picks a weight set from the
+//! library, the ego plans its 0.35 s step with it, and every car advances.
+//!
+//! An episode is one opponent ahead of the ego, drawn from the seed: a track of the training
+//! set, the opponent's kind (non-reactive or reactive, half each), the ego's start anywhere on
+//! the lap, the gap (20–80 m) and lateral offset (±2 m) as in the evaluation campaign. It ends
+//! with success once the ego is 15 m ahead of the opponent, with failure on a collision or the
+//! ego off the track, and is truncated after [`RaceEnvConfig::max_steps`].
+
+use std::sync::Arc;
+
+use super::observation::{RACE_SPEC, observe};
+use super::reward::{Outcome, RewardConfig, RewardTerms, Snapshot, reward, snapshot};
+use super::{Env, ObsSpec, StepInfo, Transition};
+use crate::planner::WeightSet;
+use crate::rng::Rng;
+use crate::sim::campaign::scenario_at;
+use crate::sim::{End, EventKind, Mode, OVERTAKE_AHEAD_M, OpponentKind, Setup, World};
+
+/// A named weight set the agent can pick.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Action {
+    /// Short name (`nr`, `ag`, `cd`, …).
+    pub name: String,
+    /// The weights.
+    pub weights: WeightSet,
+}
+
+/// The paper's library: NR, AG, CD.
+pub fn paper_library() -> Vec<Action> {
+    [("nr", WeightSet::NR), ("ag", WeightSet::AG), ("cd", WeightSet::CD)]
+        .into_iter()
+        .map(|(name, weights)| Action { name: name.to_owned(), weights })
+        .collect()
+}
+
+/// Episode settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RaceEnvConfig {
+    /// The weight sets the actions index.
+    pub library: Vec<Action>,
+    /// Reward weights.
+    pub reward: RewardConfig,
+    /// Steps before truncation (0.35 s each).
+    pub max_steps: usize,
+}
+
+impl Default for RaceEnvConfig {
+    fn default() -> RaceEnvConfig {
+        RaceEnvConfig { library: paper_library(), reward: RewardConfig::default(), max_steps: 150 }
+    }
+}
+
+/// The environment; [`Env::reset`] must come before the first [`Env::step`].
+pub struct RaceEnv {
+    setups: Vec<Arc<Setup>>,
+    config: RaceEnvConfig,
+    world: Option<World>,
+    before: Snapshot,
+    opponent: Option<u32>,
+    steps: usize,
+    /// The last step's reward terms (for logs and tests).
+    pub last_terms: RewardTerms,
+}
+
+impl RaceEnv {
+    /// An environment over the tracks of `setups` (at least one).
+    pub fn new(setups: Vec<Arc<Setup>>, config: RaceEnvConfig) -> Result<RaceEnv, String> {
+        if setups.is_empty() {
+            return Err("the training set has no track".to_owned());
+        }
+        if config.library.is_empty() {
+            return Err("the action library is empty".to_owned());
+        }
+        Ok(RaceEnv {
+            setups,
+            config,
+            world: None,
+            before: Snapshot { progress_m: 0.0, opponent: None },
+            opponent: None,
+            steps: 0,
+            last_terms: RewardTerms::default(),
+        })
+    }
+
+    /// The current world (after a reset).
+    pub fn world(&self) -> Option<&World> {
+        self.world.as_ref()
+    }
+
+    /// The episode's world for `seed`.
+    fn draw(&self, seed: u64) -> World {
+        let mut rng = Rng::new(seed);
+        let setup = &self.setups[(rng.next_u64() % self.setups.len() as u64) as usize];
+        let kind = if rng.next_f64() < 0.5 { OpponentKind::Raceline } else { OpponentKind::Reactive };
+        let s = rng.uniform(0.0, setup.ego_reference.length());
+        let mut scenario = scenario_at(setup, s, kind, Mode::Nr, &mut rng);
+        scenario.respawn = false;
+        // A drawn start lies within the room by construction, so this cannot fail for a
+        // validated track; fall back to the start line if it ever does.
+        World::driven(Arc::clone(setup), &scenario).unwrap_or_else(|_| {
+            scenario.ego.s_m = 0.0;
+            World::driven(Arc::clone(setup), &scenario).expect("a start on the raceline at s = 0")
+        })
+    }
+
+    fn outcome(&self, world: &World, events_before: usize) -> Outcome {
+        let failed = world.end == Some(End::Collision)
+            || world.events[events_before..]
+                .iter()
+                .any(|e| matches!(e.kind, EventKind::OffTrack { car: 0, .. }));
+        let passed = self
+            .opponent
+            .and_then(|id| super::reward::ego_minus(world, id))
+            .is_some_and(|d| d >= OVERTAKE_AHEAD_M);
+        if failed {
+            Outcome::Failure
+        } else if passed {
+            Outcome::Success
+        } else {
+            Outcome::Running
+        }
+    }
+}
+
+impl Env for RaceEnv {
+    fn spec(&self) -> ObsSpec {
+        RACE_SPEC
+    }
+
+    fn actions(&self) -> usize {
+        self.config.library.len()
+    }
+
+    fn reset(&mut self, seed: u64) -> Vec<f32> {
+        let world = self.draw(seed);
+        self.opponent = world.cars.get(1).map(|c| c.id);
+        self.before = snapshot(&world, self.opponent);
+        self.steps = 0;
+        let obs = observe(&world);
+        self.world = Some(world);
+        obs
+    }
+
+    fn step(&mut self, action: usize) -> Transition {
+        let weights = self.config.library[action.min(self.config.library.len() - 1)].weights;
+        let mut world = self.world.take().expect("reset before step");
+        world.plan_ego(weights);
+        let fallback = world.ego().plan.as_ref().is_some_and(|p| p.fallback.is_some());
+        let events_before = world.events.len();
+        world.step();
+        self.steps += 1;
+        let outcome = self.outcome(&world, events_before);
+        let terms = reward(&self.config.reward, &self.before, &world, fallback, outcome);
+        self.before = snapshot(&world, self.opponent);
+        self.last_terms = terms;
+        let terminated = outcome != Outcome::Running;
+        let truncated = !terminated && (self.steps >= self.config.max_steps || world.end.is_some());
+        let transition = Transition {
+            obs: observe(&world),
+            reward: terms.total() as f32,
+            terminated,
+            truncated,
+            info: StepInfo {
+                success: outcome == Outcome::Success,
+                collision: world.end == Some(End::Collision),
+            },
+        };
+        self.world = Some(world);
+        transition
+    }
+}
