@@ -13,7 +13,8 @@ mod bench {
         let vehicle = Vehicle::ego_preset();
         let reference = ReferenceLine::for_track(&track, &vehicle).unwrap();
         for relative in [false, true] {
-            let config = PlannerConfig { relative, ..PlannerConfig::default() };
+            // The grid alone (the 600 and 1200 candidates), without the pace groups.
+            let config = PlannerConfig { relative, pace: false, ..PlannerConfig::default() };
             let (ego, prediction) = fixture::one_opponent_ahead(&reference, &vehicle, &config);
             let name = format!("planner cycle, {} candidates x 30 points, 1 opponent", config.candidates());
             c.bench_function(&name, |b| {

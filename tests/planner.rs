@@ -161,11 +161,37 @@ fn nominal_racing_keeps_its_distance_and_close_driving_passes_closer() {
 fn the_relative_set_doubles_the_grid() {
     let (_, vehicle, reference) = oval();
     let (ego, _, _) = ego_and_opponent(&reference, 40.0, 0.0);
-    let config = PlannerConfig { relative: true, ..PlannerConfig::default() };
+    let config = PlannerConfig { relative: true, pace: false, ..PlannerConfig::default() };
     let plan = planner::plan(&reference, &vehicle, &config, &ego, &[], &WeightSet::NR);
     assert_eq!(plan.candidates.count, 1200);
     assert_eq!(plan.candidates.x.len(), 1200 * 30);
     assert!(plan.fallback.is_none() && plan.feasible() > 100);
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_pace_groups_pass_through_the_speed_profile_at_half_the_horizon() {
+    let (_, vehicle, reference) = oval();
+    let s = straight_s(&reference) - 150.0;
+    let v = reference.road(s).v_ref;
+    let ego = FrenetState { s, s_dot: v, ..FrenetState::default() };
+    let config = PlannerConfig::default();
+    let plan = planner::plan(&reference, &vehicle, &config, &ego, &[], &WeightSet::NR);
+    assert_eq!(plan.candidates.count, 645);
+    // The first pace group (100 % of the profile) follows the 600 grid candidates.
+    let lon = plan.candidates.lon[600];
+    for t in [1.5, 3.0] {
+        let [s_t, v_t, _] = lon.eval(t);
+        let v_ref = reference.road(s_t).v_ref;
+        assert!((v_t - v_ref).abs() < 1.0, "at {t} s: {v_t} m/s against the profile's {v_ref}");
+    }
+    // The 94 % group ends 6 % slower.
+    let slow = plan.candidates.lon[630].eval(3.0)[1];
+    assert!((slow / lon.eval(3.0)[1] - 0.94).abs() < 0.01, "{slow}");
+    let without = PlannerConfig { pace: false, ..config };
+    assert_eq!(
+        planner::plan(&reference, &vehicle, &without, &ego, &[], &WeightSet::NR).candidates.count,
+        600
+    );
 }
 
 #[wasm_bindgen_test(unsupported = test)]
@@ -184,7 +210,9 @@ fn a_continuation_adds_the_previous_plans_speed_profile() {
         &WeightSet::NR,
         Some(&continuation),
     );
-    assert_eq!(next.candidates.count, 600 + 16);
+    // 15 × 40, the three pace groups' 15 each, and the continuation's 15 + 1.
+    assert_eq!(config.candidates(), 600 + 45);
+    assert_eq!(next.candidates.count, 645 + 16);
     // The last candidate is the previous chosen trajectory itself, 0.35 s on: the same points.
     let last = next.candidates.count - 1;
     assert_eq!((next.candidates.lon[last], next.candidates.lat[last]), (continuation.lon, continuation.lat));

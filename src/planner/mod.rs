@@ -48,6 +48,12 @@ pub struct PlannerConfig {
     /// Add a second set of as many candidates whose end speeds are spread narrowly around the
     /// raceline's (−12 to +6 m/s of it), doubling the grid as the TUMRT planner's relative set.
     pub relative: bool,
+    /// Add the pace groups: longitudinal profiles that pass through the raceline speed
+    /// profile's speed at T/2 and its speed and acceleration at T (at 100, 97 and 94 % of it),
+    /// each with the full lateral set. A quartic must reach its end speed with one parabola of
+    /// acceleration, so before a braking zone it starts braking early; these can hold speed
+    /// and then brake at the limit as the profile does (Yas Marina, NR: 154.4 → 152.0 s).
+    pub pace: bool,
     /// The scalings inside the cost terms.
     pub costs: CostScales,
 }
@@ -61,6 +67,7 @@ impl Default for PlannerConfig {
             speed_samples: 40,
             v_end_min_mps: 1.0,
             relative: false,
+            pace: true,
             costs: CostScales::default(),
         }
     }
@@ -76,7 +83,8 @@ impl PlannerConfig {
     /// Number of candidates one plan evaluates without a previous plan (a continuation of the
     /// previous plan adds one more lateral set and its own lateral motion).
     pub fn candidates(&self) -> usize {
-        self.lateral_samples * self.speed_samples * if self.relative { 2 } else { 1 }
+        let pace = if self.pace { sampling::PACE_FACTORS.len() } else { 0 };
+        self.lateral_samples * (self.speed_samples * if self.relative { 2 } else { 1 } + pace)
     }
 
     /// Checks the grid: at least 2 samples each way, at least 3 points, a positive horizon.

@@ -33,6 +33,24 @@ impl Polynomial {
         Polynomial { c: [x0, v0, 0.5 * a0, c3, c4, c5] }
     }
 
+    /// Quintic from position `x0`, velocity `v0`, acceleration `a0` through velocity `v_mid` at
+    /// `t_end / 2` to velocity `v1` and acceleration `a1` at `t_end` s (the end position is free).
+    /// With the mid and end states of a speed profile it can hold speed and then brake hard
+    /// (or the reverse) within one horizon, which no quartic with the same ends can.
+    pub fn via_speed(x0: f64, v0: f64, a0: f64, v_mid: f64, v1: f64, a1: f64, t_end: f64) -> Polynomial {
+        let t = t_end;
+        // In the scaled unknowns U = 3c3·T², W = 4c4·T³, Z = 5c5·T⁴ the three conditions are
+        // U/4 + W/8 + Z/16 = dm, U + W + Z = dv and 2U + 3W + 4Z = da·T.
+        let dm = v_mid - v0 - a0 * 0.5 * t;
+        let dv = v1 - v0 - a0 * t;
+        let dat = (a1 - a0) * t;
+        let u = 16.0 * dm - 5.0 * dv + dat;
+        let w = 14.0 * dv - 3.0 * dat - 32.0 * dm;
+        let z = 16.0 * dm - 8.0 * dv + 2.0 * dat;
+        let (t2, t3) = (t * t, t * t * t);
+        Polynomial { c: [x0, v0, 0.5 * a0, u / (3.0 * t2), w / (4.0 * t3), z / (5.0 * t3 * t)] }
+    }
+
     /// Value, first and second derivative at `t`.
     pub fn eval(&self, t: f64) -> [f64; 3] {
         let c = &self.c;
@@ -89,6 +107,26 @@ mod tests {
 
     fn close(a: f64, b: f64, tol: f64) -> bool {
         (a - b).abs() <= tol
+    }
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn via_speed_meets_its_start_mid_speed_and_end() {
+        // Hold about 62 m/s for half the horizon, then brake to 37 m/s at −17.8 m/s².
+        let p = Polynomial::via_speed(187.0, 62.4, 2.5, 61.0, 37.0, -17.8, 3.0);
+        let [x0, v0, a0] = p.eval(0.0);
+        assert_eq!((x0, v0, a0), (187.0, 62.4, 2.5));
+        assert!(close(p.eval(1.5)[1], 61.0, 1e-9), "{:?}", p.eval(1.5));
+        let [_, v1, a1] = p.eval(3.0);
+        assert!(close(v1, 37.0, 1e-9) && close(a1, -17.8, 1e-9), "{v1} {a1}");
+        // A quartic with the same ends brakes from the start (60.9 m/s after 1 s); this one is
+        // still above its start speed (63.8 m/s).
+        let q = Polynomial::quartic(187.0, 62.4, 2.5, 37.0, -17.8, 3.0);
+        assert!(p.eval(1.0)[1] > 63.5 && q.eval(1.0)[1] < 61.0, "{:?} vs {:?}", p.eval(1.0), q.eval(1.0));
+        // Given the quartic's own mid speed it is that quartic (c5 = 0).
+        let r = Polynomial::via_speed(187.0, 62.4, 2.5, q.eval(1.5)[1], 37.0, -17.8, 3.0);
+        for (a, b) in r.c.iter().zip(q.c) {
+            assert!(close(*a, b, 1e-9), "{:?} vs {:?}", r.c, q.c);
+        }
     }
 
     #[wasm_bindgen_test(unsupported = test)]

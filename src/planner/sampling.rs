@@ -1,5 +1,6 @@
 //! End-state sampling: end speeds × lateral end offsets, each set including the raceline's own
-//! value, and the polynomials that reach them.
+//! value, and the polynomials that reach them; plus the pace groups that follow the raceline's
+//! speed profile through the horizon.
 
 use super::{Continuation, FrenetState, PlannerConfig, Polynomial, ReferenceLine};
 use crate::vehicle::Vehicle;
@@ -8,6 +9,30 @@ use crate::vehicle::Vehicle;
 const RELATIVE_BELOW_MPS: f64 = 12.0;
 /// …to this much above it, m/s.
 const RELATIVE_ABOVE_MPS: f64 = 6.0;
+
+/// Shares of the raceline's speed profile the pace groups follow (see [`PlannerConfig::pace`]).
+pub const PACE_FACTORS: &[f64] = &[1.0, 0.97, 0.94];
+
+/// Speed and acceleration at `t_end / 2` and `t_end` (s) of a car that starts at `s0` (m) and
+/// drives `factor` times the raceline's speed profile (its acceleration then scales with
+/// factor², as a = v·dv/ds).
+fn profile_pace(reference: &ReferenceLine, s0: f64, factor: f64, t_end: f64) -> [(f64, f64); 2] {
+    const STEPS: usize = 12;
+    let h = t_end / STEPS as f64;
+    let speed = |s: f64| factor * reference.road(s).v_ref;
+    let mut s = s0;
+    let mut out = [(0.0, 0.0); 2];
+    for k in 1..=STEPS {
+        // Midpoint (RK2) step of ds/dt = factor·v_ref(s).
+        let mid = s + 0.5 * h * speed(s);
+        s += h * speed(mid);
+        if k == STEPS / 2 || k == STEPS {
+            let road = reference.road(s);
+            out[usize::from(k == STEPS)] = (factor * road.v_ref, factor * factor * road.a_ref);
+        }
+    }
+    out
+}
 
 /// Candidates sharing one longitudinal profile (so the reference line is queried once per
 /// time point for all of them).
@@ -62,6 +87,14 @@ pub fn end_states(
             Group { lon, lat }
         })
         .collect();
+    if config.pace {
+        for &factor in PACE_FACTORS {
+            let [(v_mid, _), (v_end, a_end)] = profile_pace(reference, start.s, factor, t);
+            let lon = Polynomial::via_speed(start.s, start.s_dot, start.s_ddot, v_mid, v_end, a_end, t);
+            let lat = lateral_set(reference, vehicle, config, start, &lon, v_end);
+            groups.push(Group { lon, lat });
+        }
+    }
     if let Some(previous) = continuation {
         // The previous plan's own speed profile, with the same lateral ends plus its own lateral
         // motion: without it, a car braking at the limit into a corner can find that no sampled

@@ -30,6 +30,8 @@ impl PlannerBench {
             lateral_samples: lateral,
             speed_samples: speed,
             relative,
+            // The grid alone, as the native `bench planner` without `--pace`.
+            pace: false,
             ..PlannerConfig::default()
         };
         config.validate().map_err(|e| JsError::new(&e))?;

@@ -11,7 +11,7 @@ use crate::args::{self, Spec};
 use crate::failure::Failure;
 use crate::inputs;
 
-const SPEC: Spec = Spec { options: &["grid", "track", "runs"], flags: &["relative", "json"] };
+const SPEC: Spec = Spec { options: &["grid", "track", "runs"], flags: &["relative", "pace", "json"] };
 
 /// Runs `overtake bench <what>` with the arguments after `bench`.
 pub fn main(argv: &[String]) -> Result<(), Failure> {
@@ -22,7 +22,13 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         return Err(Failure::usage(format!("bench: unknown benchmark `{what}` (known: planner)")));
     }
     let parsed = args::parse("bench planner", rest, &SPEC)?;
-    let mut config = PlannerConfig { relative: parsed.flag("relative"), ..PlannerConfig::default() };
+    // The grid alone by default (the 15×40 and 1200-candidate targets); `--pace` adds the
+    // pace groups the simulator plans with.
+    let mut config = PlannerConfig {
+        relative: parsed.flag("relative"),
+        pace: parsed.flag("pace"),
+        ..PlannerConfig::default()
+    };
     if let Some(grid) = parsed.value("grid") {
         let parts: Option<Vec<usize>> = grid.split('x').map(|p| p.parse().ok()).collect();
         match parts.as_deref() {
