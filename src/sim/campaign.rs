@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use serde::Serialize;
 
 use super::scenario::{EgoStart, Mode, OpponentKind, OpponentStart, Scenario};
-use super::{Metrics, Setup, World};
+use super::{Metrics, Setup, WeightSelector, World};
 use crate::rng::Rng;
 
 /// The paper's number of scenarios per campaign.
@@ -103,6 +103,16 @@ pub struct Outcome {
 
 /// Runs the campaign: the outcome of every scenario, mode-major (`[mode][index]`).
 pub fn run(setup: &Arc<Setup>, spec: &CampaignSpec) -> Result<Vec<Vec<Outcome>>, String> {
+    run_with(setup, spec, None)
+}
+
+/// As [`run`], with `selector` choosing the ego's weights in the `rl` mode's scenarios (an error
+/// names the mode when it has none).
+pub fn run_with(
+    setup: &Arc<Setup>,
+    spec: &CampaignSpec,
+    selector: Option<&Arc<dyn WeightSelector>>,
+) -> Result<Vec<Vec<Outcome>>, String> {
     let jobs: Vec<Scenario> = spec
         .modes
         .iter()
@@ -110,7 +120,11 @@ pub fn run(setup: &Arc<Setup>, spec: &CampaignSpec) -> Result<Vec<Vec<Outcome>>,
         .map(|(mode, i)| scenario(setup, spec, mode, i))
         .collect();
     let run_one = |sc: &Scenario| -> Result<Outcome, String> {
-        let mut world = World::new(Arc::clone(setup), sc)?;
+        let mut world = match (sc.mode, selector) {
+            (Mode::Rl, Some(selector)) => World::with_selector(Arc::clone(setup), sc, Arc::clone(selector))?,
+            (Mode::Rl, None) => return Err("mode rl needs a policy to select the weights".to_owned()),
+            _ => World::new(Arc::clone(setup), sc)?,
+        };
         world.run();
         Ok(Outcome { digest: world.digest(), metrics: world.metrics })
     };
@@ -201,6 +215,7 @@ fn mode_label(name: &str) -> &str {
         "ag" => "Aggressive",
         "cd" => "Close Driving",
         "custom" => "Custom weights",
+        "rl" => "RL-based (ours)",
         other => other,
     }
 }
