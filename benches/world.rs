@@ -32,7 +32,8 @@ mod bench {
         });
         let (ego, prediction) =
             fixture::one_opponent_ahead(&setup.ego_reference, &setup.ego_vehicle, &setup.config);
-        c.bench_function("baseline: one planning cycle, 600 candidates", |b| {
+        let name = format!("baseline: one planning cycle, {} candidates", setup.config.candidates());
+        c.bench_function(&name, |b| {
             b.iter(|| {
                 planner::plan(
                     &setup.ego_reference,
