@@ -216,3 +216,26 @@ fn a_selector_world_drives_with_the_selected_weights() {
     assert_eq!(selected.ego().weights, WeightSet::AG);
     assert_eq!(selected.ego().state, ag.ego().state);
 }
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_completed_overtake_ends_the_episode_as_a_rewarded_truncation() {
+    let mut env = env();
+    // A slow reactive car 30 m ahead, offset to the left: CD passes it.
+    let slow = OpponentStart { kind: OpponentKind::Reactive, gap_m: 30.0, n_m: 2.5, v_mps: Some(25.0) };
+    let ego = EgoStart { s_m: 0.0, n_m: 0.0, v_mps: None };
+    env.reset_to(0, &scenario("oval", Mode::Nr, ego, vec![slow])).unwrap();
+    let mut last = None;
+    for _ in 0..150 {
+        let t = env.step(2);
+        if t.terminated || t.truncated {
+            last = Some(t);
+            break;
+        }
+    }
+    let last = last.expect("the episode ended");
+    assert!(last.info.success && !last.info.collision, "{:?}", last.info);
+    assert!(last.truncated && !last.terminated);
+    assert_eq!(env.last_terms.outcome, RewardConfig::default().outcome);
+    let err = env.reset_to(5, &scenario("oval", Mode::Nr, ego, vec![])).unwrap_err();
+    assert!(err.contains("track index 5"), "{err}");
+}

@@ -5,7 +5,8 @@
 //! set, the opponent's kind (non-reactive or reactive, half each), the ego's start anywhere on
 //! the lap, the gap (20–80 m) and lateral offset (±2 m) as in the evaluation campaign. It ends
 //! with success once the ego is 15 m ahead of the opponent, with failure on a collision or the
-//! ego off the track, and is truncated after [`RaceEnvConfig::max_steps`].
+//! ego off the track, and is truncated after [`RaceEnvConfig::max_steps`]. Only a failure is a
+//! terminal state; success and the step limit are truncations (their value is bootstrapped).
 
 use std::sync::Arc;
 
@@ -15,7 +16,7 @@ use super::{Env, ObsSpec, StepInfo, Transition};
 use crate::planner::WeightSet;
 use crate::rng::Rng;
 use crate::sim::campaign::scenario_at;
-use crate::sim::{End, EventKind, Mode, OVERTAKE_AHEAD_M, OpponentKind, Setup, World};
+use crate::sim::{End, EventKind, Mode, OVERTAKE_AHEAD_M, OpponentKind, Scenario, Setup, World};
 
 /// A named weight set the agent can pick.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -88,6 +89,25 @@ impl RaceEnv {
         self.world.as_ref()
     }
 
+    /// Starts an episode of a given `scenario` on the `track`-th training setup (instead of one
+    /// drawn from a seed); errors name the scenario field.
+    pub fn reset_to(&mut self, track: usize, scenario: &Scenario) -> Result<Vec<f32>, String> {
+        let setup = self.setups.get(track).ok_or_else(|| {
+            format!("track index {track} is outside the {} training tracks", self.setups.len())
+        })?;
+        let world = World::driven(Arc::clone(setup), scenario)?;
+        Ok(self.start(world))
+    }
+
+    fn start(&mut self, world: World) -> Vec<f32> {
+        self.opponent = world.cars.get(1).map(|c| c.id);
+        self.before = snapshot(&world, self.opponent);
+        self.steps = 0;
+        let obs = observe(&world);
+        self.world = Some(world);
+        obs
+    }
+
     /// The episode's world for `seed`.
     fn draw(&self, seed: u64) -> World {
         let mut rng = Rng::new(seed);
@@ -134,12 +154,7 @@ impl Env for RaceEnv {
 
     fn reset(&mut self, seed: u64) -> Vec<f32> {
         let world = self.draw(seed);
-        self.opponent = world.cars.get(1).map(|c| c.id);
-        self.before = snapshot(&world, self.opponent);
-        self.steps = 0;
-        let obs = observe(&world);
-        self.world = Some(world);
-        obs
+        self.start(world)
     }
 
     fn step(&mut self, action: usize) -> Transition {
@@ -154,8 +169,12 @@ impl Env for RaceEnv {
         let terms = reward(&self.config.reward, &self.before, &world, fallback, outcome);
         self.before = snapshot(&world, self.opponent);
         self.last_terms = terms;
-        let terminated = outcome != Outcome::Running;
-        let truncated = !terminated && (self.steps >= self.config.max_steps || world.end.is_some());
+        // A success ends the episode as a truncation: the state after a completed overtake is
+        // still worth its future progress, and a terminal one would charge the agent that value
+        // for overtaking (it would learn to stay behind). A failure is terminal.
+        let terminated = outcome == Outcome::Failure;
+        let truncated = !terminated
+            && (outcome == Outcome::Success || self.steps >= self.config.max_steps || world.end.is_some());
         let transition = Transition {
             obs: observe(&world),
             reward: terms.total() as f32,
