@@ -12,6 +12,7 @@
 //! Node wasm (simd128), unchanged natively, where the scalar loop already overlapped well.
 
 use super::evaluate::{self, CostScales, Station, TRACK_LIMIT_SLACK_M, TermCosts};
+use super::lane_exp;
 use super::lanes::{self, Coefficients, LANES, Lanes};
 use super::limits::Limits;
 use super::sampling::Group;
@@ -144,8 +145,52 @@ fn prepare(
 }
 
 /// Evaluates every candidate of `group` and appends it to `out`, using `ws` for scratch.
+///
+/// On x86_64 processors with AVX2 the same code is compiled a second time for 4-wide f64 and
+/// chosen at run time (the binary still runs on any x86_64). Enabling AVX2 does not enable FMA
+/// and Rust never contracts a multiply and an add on its own, so both versions do the same IEEE
+/// operations and give bit-identical results (wasm32 and other targets use the portable one).
 #[allow(clippy::too_many_arguments)] // the plan's inputs, passed through unchanged
 pub fn evaluate(
+    ws: &mut Workspace,
+    reference: &ReferenceLine,
+    vehicle: &Vehicle,
+    times: &[f64],
+    group: &Group,
+    opponents: &[Prediction],
+    scales: &CostScales,
+    out: &mut Candidates,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor supports AVX2, as just detected.
+        return unsafe { evaluate_avx2(ws, reference, vehicle, times, group, opponents, scales, out) };
+    }
+    evaluate_portable(ws, reference, vehicle, times, group, opponents, scales, out)
+}
+
+/// [`evaluate`] compiled with AVX2; callable only where the processor has it.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)] // as evaluate
+fn evaluate_avx2(
+    ws: &mut Workspace,
+    reference: &ReferenceLine,
+    vehicle: &Vehicle,
+    times: &[f64],
+    group: &Group,
+    opponents: &[Prediction],
+    scales: &CostScales,
+    out: &mut Candidates,
+) {
+    evaluate_portable(ws, reference, vehicle, times, group, opponents, scales, out)
+}
+
+/// [`evaluate`] for the processor's baseline features; always inlined, so [`evaluate_avx2`]
+/// compiles its own copy with AVX2.
+#[allow(clippy::too_many_arguments)] // as evaluate
+#[inline(always)]
+fn evaluate_portable(
     ws: &mut Workspace,
     reference: &ReferenceLine,
     vehicle: &Vehicle,
@@ -276,16 +321,20 @@ fn point(
         costs[1][i] = w * c_v;
         costs[2][i] = w * u8;
     }
-    let live: [u64; LANES] = std::array::from_fn(|i| acc.alive[i] & u64::from(code[i] == 0));
+    // All ones for the lanes still alive that pass here, else 0: a mask that keeps their costs.
+    let live: [u64; LANES] =
+        std::array::from_fn(|i| 0u64.wrapping_sub(acc.alive[i] & u64::from(code[i] == 0)));
     let (mut c_pr, mut c_c) = ([0.0; LANES], [0.0; LANES]);
     for opp in near {
         if opp.gaussian > NEGLIGIBLE {
-            // libm's exp is scalar; it runs only for the lanes that use it.
+            let arg: Lanes = std::array::from_fn(|i| {
+                let dn = opp.n - n[i];
+                -scales.proximity_kn * dn * dn
+            });
+            let e = lane_exp::exp(&arg);
+            // A lane that is not live only ever adds +0, leaving its +0 sum as is.
             for i in 0..LANES {
-                if live[i] != 0 {
-                    let dn = opp.n - n[i];
-                    c_pr[i] += opp.gaussian * libm::exp(-scales.proximity_kn * dn * dn);
-                }
+                c_pr[i] += keep(opp.gaussian * e[i], live[i]);
             }
         }
         if opp.overlaps_s {
@@ -303,8 +352,11 @@ fn point(
     // Every cost is ≥ 0 and the sums start at +0, so adding +0 for a dead lane leaves it as is.
     for (sum, cost) in acc.terms.iter_mut().zip(&costs) {
         for i in 0..LANES {
-            sum[i] += if live[i] != 0 { cost[i] } else { 0.0 };
+            sum[i] += keep(cost[i], live[i]);
         }
+    }
+    if !(0..LANES).any(|i| (acc.alive[i] != 0) & (code[i] != 0)) {
+        return;
     }
     for ((alive, failure), &code) in acc.alive.iter_mut().zip(&mut acc.failure).zip(&code) {
         if *alive != 0 && code != 0 {
@@ -312,4 +364,11 @@ fn point(
             *alive = 0;
         }
     }
+}
+
+/// `x` where `mask` is all ones, +0 where it is 0: a select written as a bitwise and, which
+/// vectorises where LLVM would otherwise branch per lane.
+#[inline(always)]
+fn keep(x: f64, mask: u64) -> f64 {
+    f64::from_bits(x.to_bits() & mask)
 }

@@ -9,6 +9,7 @@
 mod evaluate;
 pub mod fixture;
 mod group;
+mod lane_exp;
 mod lanes;
 mod limits;
 mod polynomial;
