@@ -82,16 +82,10 @@ pub fn kinematics(st: &Station, lat: &[Lanes; 3], vehicle: &Vehicle) -> LaneKine
     let (sm, cm, sp, cp) = (trig.sin_pitch, trig.cos_pitch, trig.sin_bank, trig.cos_bank);
     let (rx, ry) = (st.rates.x, st.rates.y);
     let (drag, mass) = (vehicle.drag_coeff_kg_per_m, vehicle.mass_kg);
-    let mut out = LaneKinematics {
-        q: [0.0; LANES],
-        v: [0.0; LANES],
-        sin_chi: [0.0; LANES],
-        cos_chi: [0.0; LANES],
-        kappa: [0.0; LANES],
-        ax: [0.0; LANES],
-        ay: [0.0; LANES],
-        load: [0.0; LANES],
-    };
+    // Separate arrays, not one zeroed struct: LLVM cleared the whole struct with a memset call
+    // at every point before overwriting it.
+    let [mut q_out, mut v_out, mut sin_out, mut cos_out] = [[0.0; LANES]; 4];
+    let [mut kappa_out, mut ax_out, mut ay_out, mut load_out] = [[0.0; LANES]; 4];
     for i in 0..LANES {
         let (n, n_dot, n_ddot) = (n[i], n_dot[i], n_ddot[i]);
         let q = 1.0 - kappa * n;
@@ -113,16 +107,25 @@ pub fn kinematics(st: &Station, lat: &[Lanes; 3], vehicle: &Vehicle) -> LaneKine
         let (sc, cc) = (sin_chi, cos_chi);
         let drag_decel = drag * v * v / mass;
         let vertical = G_MPS2 * cm * cp - (-rx * sc + ry * cc) * s_dot * v;
-        out.q[i] = q;
-        out.v[i] = v;
-        out.sin_chi[i] = sin_chi;
-        out.cos_chi[i] = cos_chi;
-        out.kappa[i] = kappa_path;
-        out.ax[i] = ax + drag_decel + G_MPS2 * (-sm * cc + cm * sp * sc);
-        out.ay[i] = ay + G_MPS2 * (sm * sc + cm * sp * cc);
-        out.load[i] = (vertical / G_MPS2).max(MIN_LOAD_FACTOR);
+        q_out[i] = q;
+        v_out[i] = v;
+        sin_out[i] = sin_chi;
+        cos_out[i] = cos_chi;
+        kappa_out[i] = kappa_path;
+        ax_out[i] = ax + drag_decel + G_MPS2 * (-sm * cc + cm * sp * sc);
+        ay_out[i] = ay + G_MPS2 * (sm * sc + cm * sp * cc);
+        load_out[i] = (vertical / G_MPS2).max(MIN_LOAD_FACTOR);
     }
-    out
+    LaneKinematics {
+        q: q_out,
+        v: v_out,
+        sin_chi: sin_out,
+        cos_chi: cos_out,
+        kappa: kappa_out,
+        ax: ax_out,
+        ay: ay_out,
+        load: load_out,
+    }
 }
 
 #[cfg(test)]

@@ -35,22 +35,34 @@ impl Table {
     }
 
     /// [`Table::at`] for every lane. The rows' x increase strictly (the vehicle file is checked),
-    /// so the last row at or below x is the one `at` counts its way to; picking it by comparing
-    /// against every row replaces the gather with selects that vectorise.
+    /// so the last row at or below x is the one `at` counts its way to. The lanes of one station
+    /// have nearly the same speed, so usually one row serves them all; otherwise it is picked per
+    /// lane by comparing every lane against one row at a time, selects that vectorise.
     #[inline(always)]
     fn at_lanes(&self, x: &Lanes) -> Lanes {
-        let mut out = [0.0; LANES];
-        for (o, &x) in out.iter_mut().zip(x) {
-            let [mut x0, mut y0, mut slope] = self.0[0];
+        let (lo, hi) = x
+            .iter()
+            .fold((x[0], x[0]), |(lo, hi), &v| (if v < lo { v } else { lo }, if v > hi { v } else { hi }));
+        // False if any lane is NaN, which then takes the per-lane path as before.
+        let spanned = x.iter().fold(true, |all, &v| all & (lo <= v) & (v <= hi));
+        let below = |v: f64| self.0[1..].iter().map(|r| usize::from(r[0] <= v)).sum::<usize>();
+        let (x0, y0, slope) = if spanned && below(lo) == below(hi) {
+            let [rx, ry, rs] = self.0[below(lo)];
+            ([rx; LANES], [ry; LANES], [rs; LANES])
+        } else {
+            let [rx, ry, rs] = self.0[0];
+            let (mut x0, mut y0, mut slope) = ([rx; LANES], [ry; LANES], [rs; LANES]);
             for r in &self.0[1..] {
-                let take = r[0] <= x;
-                x0 = if take { r[0] } else { x0 };
-                y0 = if take { r[1] } else { y0 };
-                slope = if take { r[2] } else { slope };
+                for i in 0..LANES {
+                    let take = r[0] <= x[i];
+                    x0[i] = if take { r[0] } else { x0[i] };
+                    y0[i] = if take { r[1] } else { y0[i] };
+                    slope[i] = if take { r[2] } else { slope[i] };
+                }
             }
-            *o = y0 + slope * (x - x0);
-        }
-        out
+            (x0, y0, slope)
+        };
+        std::array::from_fn(|i| y0[i] + slope[i] * (x[i] - x0[i]))
     }
 }
 
