@@ -4,6 +4,8 @@
 WASM_BINDGEN_VERSION=0.2.130
 WASM_TARGET=wasm32-unknown-unknown
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# Where cargo puts its build output: CARGO_TARGET_DIR when set (as cargo does), else target/.
+TARGET_DIR=${CARGO_TARGET_DIR:-$ROOT/target}
 
 step() { printf '\n== %s\n' "$*"; }
 
@@ -46,5 +48,5 @@ build_page() {
   step "building the wasm module (release)"
   (cd "$ROOT" && cargo build --release --target "$WASM_TARGET" --lib)
   wasm-bindgen --target web --out-dir "$ROOT/www/pkg" \
-    "$ROOT/target/$WASM_TARGET/release/overtake.wasm"
+    "$TARGET_DIR/$WASM_TARGET/release/overtake.wasm"
 }
