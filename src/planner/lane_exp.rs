@@ -9,14 +9,15 @@
 
 use super::lanes::{LANES, Lanes};
 
-const LN2HI: f64 = 6.93147180369123816490e-01;
-const LN2LO: f64 = 1.90821492927058770002e-10;
-const INVLN2: f64 = 1.44269504088896338700e+00;
-const P1: f64 = 1.66666666666666019037e-01;
-const P2: f64 = -2.77777777770155933842e-03;
-const P3: f64 = 6.61375632143793436117e-05;
-const P4: f64 = -1.65339022054652515390e-06;
-const P5: f64 = 4.13813679705723846039e-08;
+// libm's constants, by their bits (as libm lists them).
+const LN2HI: f64 = f64::from_bits(0x3fe62e42_fee00000);
+const LN2LO: f64 = f64::from_bits(0x3dea39ef_35793c76);
+const INVLN2: f64 = f64::from_bits(0x3ff71547_652b82fe);
+const P1: f64 = f64::from_bits(0x3fc55555_5555553e);
+const P2: f64 = f64::from_bits(0xbf66c16c_16bebd93);
+const P3: f64 = f64::from_bits(0x3f11566a_af25de2c);
+const P4: f64 = f64::from_bits(0xbebbbd41_c5d26bf1);
+const P5: f64 = f64::from_bits(0x3e663769_72bea4d0);
 
 /// libm compares the high word of |x|; for non-negative doubles the bit order is the numeric
 /// order, so `high word > h` is `|x| ≥` the double whose high word is h + 1 and low word 0.
@@ -46,7 +47,7 @@ pub fn exp(x: &Lanes) -> Lanes {
     for i in 0..LANES {
         let x = x[i];
         let ax = x.abs();
-        rare |= !(ax < FAST_LIMIT);
+        rare |= ax.is_nan() | (ax >= FAST_LIMIT);
         let negative = x < 0.0;
         // k = (INVLN2·x ± 0.5) as i32, truncated toward zero, done in floats.
         let v = INVLN2 * x + if negative { -0.5 } else { 0.5 };
@@ -79,7 +80,7 @@ pub fn exp(x: &Lanes) -> Lanes {
     }
     if rare {
         for (o, &x) in out.iter_mut().zip(x) {
-            if !(x.abs() < FAST_LIMIT) {
+            if x.is_nan() || x.abs() >= FAST_LIMIT {
                 *o = libm::exp(x);
             }
         }
@@ -112,7 +113,7 @@ mod tests {
     #[wasm_bindgen_test(unsupported = test)]
     fn lanes_match_libm_exp_bit_for_bit() {
         let mut values = vec![0.0, -0.0, f64::INFINITY, f64::NEG_INFINITY, f64::NAN, f64::MIN_POSITIVE];
-        for edge in [REDUCE, REDUCE_FAR, NOT_TINY, FAST_LIMIT, 708.39641853226410622, 709.78, 745.13] {
+        for edge in [REDUCE, REDUCE_FAR, NOT_TINY, FAST_LIMIT, 708.396_418_532_264_1, 709.78, 745.13] {
             for x in [edge, edge.next_down(), edge.next_up()] {
                 values.extend([x, -x]);
             }
