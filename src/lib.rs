@@ -7,6 +7,7 @@
 pub mod dynamics;
 pub mod geometry;
 pub mod planner;
+pub mod rl;
 pub mod rng;
 pub mod sim;
 pub mod track;
