@@ -1,22 +1,65 @@
 //! Batch-1 inference in plain Rust: candle's per-op overhead dominates a single observation, and
 //! plain loops need no thread pool, so rollout threads can share one copy of the weights.
 
-use super::policy::{Activation, LayerShape, Plan};
+use super::policy::{Activation, Plan};
 use super::spec::ObsSpec;
 
+/// A dense layer with its weight stored transposed (`[inp, out]`), so the batch-1 product is a
+/// sum of scaled weight rows: contiguous and vectorisable, and zero inputs (about half of them
+/// after a ReLU, all of a conv's padding) are skipped outright.
 #[derive(Clone, Debug)]
 struct Dense {
-    w: Vec<f32>,
+    wt: Vec<f32>,
     b: Vec<f32>,
-    inp: usize,
 }
 
+/// A conv layer as a dense layer over its `inp × kernel` input window.
 #[derive(Clone, Debug)]
 struct Conv {
-    w: Vec<f32>,
-    b: Vec<f32>,
+    dense: Dense,
     inp: usize,
     kernel: usize,
+}
+
+impl Dense {
+    /// From a row-major `[out, inp]` weight.
+    fn new(w: &[f32], b: &[f32], inp: usize) -> Dense {
+        let out = b.len();
+        let mut wt = vec![0.0f32; w.len()];
+        for o in 0..out {
+            for i in 0..inp {
+                wt[i * out + o] = w[o * inp + i];
+            }
+        }
+        Dense { wt, b: b.to_vec() }
+    }
+
+    /// y = b + Σᵢ xᵢ·Wᵀᵢ into `y` (resized to the output width).
+    fn apply_into(&self, x: &[f32], y: &mut Vec<f32>) {
+        let out = self.b.len();
+        y.clear();
+        y.extend_from_slice(&self.b);
+        for (row, &xi) in self.wt.chunks_exact(out).zip(x) {
+            if xi != 0.0 {
+                y.iter_mut().zip(row).for_each(|(yo, w)| *yo += xi * w);
+            }
+        }
+    }
+
+    fn apply(&self, x: &[f32], act: Option<Activation>) -> Vec<f32> {
+        let mut y = Vec::with_capacity(self.b.len());
+        self.apply_into(x, &mut y);
+        activate(&mut y, act);
+        y
+    }
+}
+
+fn activate(y: &mut [f32], act: Option<Activation>) {
+    match act {
+        Some(Activation::Relu) => y.iter_mut().for_each(|v| *v = v.max(0.0)),
+        Some(Activation::Tanh) => y.iter_mut().for_each(|v| *v = v.tanh()),
+        None => {}
+    }
 }
 
 /// Plain copies of every layer, in the plan's blocks.
@@ -33,41 +76,8 @@ pub(crate) struct FastNet {
     vf: Vec<Dense>,
 }
 
-/// Dot product with eight accumulators, so the compiler can vectorise it.
-fn dot(a: &[f32], b: &[f32]) -> f32 {
-    let mut acc = [0.0f32; 8];
-    let (ac, bc) = (a.chunks_exact(8), b.chunks_exact(8));
-    let tail: f32 = ac.remainder().iter().zip(bc.remainder()).map(|(x, y)| x * y).sum();
-    for (x, y) in ac.zip(bc) {
-        for i in 0..8 {
-            acc[i] += x[i] * y[i];
-        }
-    }
-    acc.iter().sum::<f32>() + tail
-}
-
-impl Dense {
-    fn apply(&self, x: &[f32], act: Option<Activation>) -> Vec<f32> {
-        let mut y: Vec<f32> = self
-            .b
-            .iter()
-            .enumerate()
-            .map(|(o, b)| b + dot(&self.w[o * self.inp..(o + 1) * self.inp], x))
-            .collect();
-        activate(&mut y, act);
-        y
-    }
-}
-
-fn activate(y: &mut [f32], act: Option<Activation>) {
-    match act {
-        Some(Activation::Relu) => y.iter_mut().for_each(|v| *v = v.max(0.0)),
-        Some(Activation::Tanh) => y.iter_mut().for_each(|v| *v = v.tanh()),
-        None => {}
-    }
-}
-
 impl FastNet {
+    /// From the weights and biases in plan order.
     pub fn new(
         spec: &ObsSpec,
         plan: &Plan,
@@ -75,25 +85,17 @@ impl FastNet {
         stride: usize,
         params: &[(Vec<f32>, Vec<f32>)],
     ) -> FastNet {
-        let mut it = plan.layers().zip(params);
+        let mut layers = plan.layers().zip(params).map(|(s, (w, b))| (s.inp * s.kernel.max(1), w, b));
         let mut dense = |n: usize| -> Vec<Dense> {
-            (0..n)
-                .filter_map(|_| it.next())
-                .map(|(s, (w, b)): (&LayerShape, _)| Dense { w: w.clone(), b: b.clone(), inp: s.inp })
-                .collect()
+            (0..n).filter_map(|_| layers.next()).map(|(inp, w, b)| Dense::new(w, b, inp)).collect()
         };
         let ego = dense(plan.ego.len());
         let opponent = dense(plan.opponent.len());
-        let conv = (0..plan.conv.len())
-            .filter_map(|_| it.next())
-            .map(|(s, (w, b))| Conv { w: w.clone(), b: b.clone(), inp: s.inp, kernel: s.kernel })
+        let conv = dense(plan.conv.len())
+            .into_iter()
+            .zip(&plan.conv)
+            .map(|(d, s)| Conv { dense: d, inp: s.inp, kernel: s.kernel })
             .collect();
-        let mut dense = |n: usize| -> Vec<Dense> {
-            (0..n)
-                .filter_map(|_| it.next())
-                .map(|(s, (w, b))| Dense { w: w.clone(), b: b.clone(), inp: s.inp })
-                .collect()
-        };
         let track_fc = dense(usize::from(plan.track_fc.is_some())).pop();
         let pi = dense(plan.pi.len());
         let vf = dense(plan.vf.len());
@@ -117,23 +119,22 @@ impl FastNet {
             for c in &self.conv {
                 let pad = c.kernel / 2;
                 let out_len = (len + 2 * pad - c.kernel) / self.stride + 1;
-                let out_ch = c.b.len();
+                let out_ch = c.dense.b.len();
+                let mut col = vec![0.0f32; c.inp * c.kernel];
+                let mut out = Vec::with_capacity(out_ch);
                 let mut y = vec![0.0f32; out_ch * out_len];
-                for o in 0..out_ch {
-                    for p in 0..out_len {
-                        let mut acc = c.b[o];
-                        for i in 0..c.inp {
-                            let w = &c.w[(o * c.inp + i) * c.kernel..][..c.kernel];
-                            let row = &x[i * len..][..len];
-                            for (j, wj) in w.iter().enumerate() {
-                                // Input index p·stride + j − pad; zero padding outside.
-                                let q = (p * self.stride + j).wrapping_sub(pad);
-                                if q < len {
-                                    acc += wj * row[q];
-                                }
-                            }
+                for p in 0..out_len {
+                    // The zero-padded input window of output position p (input index
+                    // p·stride + j − pad), then one dense product over it.
+                    for i in 0..c.inp {
+                        for j in 0..c.kernel {
+                            let q = (p * self.stride + j).wrapping_sub(pad);
+                            col[i * c.kernel + j] = if q < len { x[i * len + q] } else { 0.0 };
                         }
-                        y[o * out_len + p] = acc;
+                    }
+                    c.dense.apply_into(&col, &mut out);
+                    for (o, v) in out.iter().enumerate() {
+                        y[o * out_len + p] = *v;
                     }
                 }
                 activate(&mut y, Some(self.act));

@@ -16,6 +16,7 @@ pub mod policy;
 pub mod ppo;
 mod rollout;
 pub mod spec;
+pub mod synthetic;
 
 pub use checkpoint::Checkpoint;
 pub use env::{Env, StepInfo, Transition};
