@@ -46,5 +46,5 @@ build_page() {
   step "building the wasm module (release)"
   (cd "$ROOT" && cargo build --release --target "$WASM_TARGET" --lib)
   wasm-bindgen --target web --out-dir "$ROOT/www/pkg" \
-    "$ROOT/target/$WASM_TARGET/release/overtake.wasm"
+    "${CARGO_TARGET_DIR:-$ROOT/target}/$WASM_TARGET/release/overtake.wasm"
 }

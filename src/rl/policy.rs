@@ -168,6 +168,9 @@ impl Plan {
     }
 }
 
+/// One parameter: (name, shape, row-major values).
+pub type NamedParam = (String, Vec<usize>, Vec<f32>);
+
 /// A layer's parameters as candle variables.
 #[derive(Clone, Debug)]
 struct Layer {
@@ -243,7 +246,7 @@ impl Policy {
     }
 
     /// Every parameter as (name, shape, values) in parameter order, e.g. `ego.0.weight`.
-    pub fn named_params(&self) -> Result<Vec<(String, Vec<usize>, Vec<f32>)>, RlError> {
+    pub fn named_params(&self) -> Result<Vec<NamedParam>, RlError> {
         let mut out = Vec::new();
         for (shape, l) in self.plan.layers().zip(&self.layers) {
             out.push((format!("{}.weight", shape.name), shape.weight_shape(), l.w.flatten_all()?.to_vec1()?));
