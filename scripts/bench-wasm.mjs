@@ -4,7 +4,7 @@ import { readFileSync } from 'node:fs';
 import { performance } from 'node:perf_hooks';
 
 const require = createRequire(import.meta.url);
-const { PlannerBench } = require('../target/pkg-node/overtake.js');
+const { PlannerBench, PpoBench } = require('../target/pkg-node/overtake.js');
 const runs = Number(process.argv[2] ?? 200);
 const track = readFileSync(new URL('../tracks/yas_marina.json', import.meta.url), 'utf8');
 
@@ -29,5 +29,32 @@ for (const [lateral, speed, relative] of [[15, 40, false], [15, 40, true]]) {
     per_candidate_ns: Math.round((median * 1000) / candidates),
     feasible,
     runs,
+  }));
+}
+
+// The RL policy at the racing sizes: batch-1 inference and one PPO update (4 × 512 steps of a
+// synthetic env, 10 epochs of 64-sample minibatches).
+{
+  const ppo = new PpoBench(4, 512);
+  const infer = [];
+  for (let i = 0; i < 2000; i += 1) ppo.infer(); // warm-up
+  for (let batch = 0; batch < 21; batch += 1) { // batches of 200: one call is near the clock's step
+    const t0 = performance.now();
+    for (let i = 0; i < 200; i += 1) ppo.infer();
+    infer.push(((performance.now() - t0) * 1000) / 200);
+  }
+  infer.sort((a, b) => a - b);
+  ppo.update(); // warm-up
+  const updates = [];
+  for (let i = 0; i < 3; i += 1) {
+    const t0 = performance.now();
+    ppo.update();
+    updates.push(performance.now() - t0);
+  }
+  updates.sort((a, b) => a - b);
+  console.log(JSON.stringify({
+    runtime: `node ${process.versions.node} wasm`,
+    policy_batch1_us_median: Number(infer[10].toFixed(2)),
+    ppo_update_ms_median: Math.round(updates[1]),
   }));
 }

@@ -55,3 +55,38 @@ impl PlannerBench {
         self.config.candidates()
     }
 }
+
+/// A PPO fixture at the racing agent's default sizes (ego 7, opponent 4, track 6 × 32, five
+/// actions) on the synthetic env, for timing one update and one batch-1 inference in wasm.
+#[wasm_bindgen]
+pub struct PpoBench {
+    trainer: crate::rl::Trainer<crate::rl::synthetic::SyntheticEnv>,
+    obs: Vec<f32>,
+}
+
+#[wasm_bindgen]
+impl PpoBench {
+    /// `envs` synthetic envs stepping `n_steps` each per update (other settings: PPO defaults).
+    #[wasm_bindgen(constructor)]
+    pub fn new(envs: usize, n_steps: usize) -> Result<PpoBench, JsError> {
+        use crate::rl::synthetic::{RACING_SPEC, SyntheticEnv};
+        use crate::rl::{Policy, PolicyConfig, PpoConfig, Trainer};
+        let err = |e: crate::rl::RlError| JsError::new(&e.to_string());
+        let policy = Policy::new(RACING_SPEC, 5, PolicyConfig::default(), 1).map_err(err)?;
+        let envs = (0..envs).map(|_| SyntheticEnv::new(RACING_SPEC, 5)).collect();
+        let trainer =
+            Trainer::new(envs, policy, PpoConfig { n_steps, ..PpoConfig::default() }).map_err(err)?;
+        let obs = (0..RACING_SPEC.len()).map(|i| ((i as f32) * 0.37).sin()).collect();
+        Ok(PpoBench { trainer, obs })
+    }
+
+    /// One PPO update; returns its mean entropy (so the work cannot be skipped).
+    pub fn update(&mut self) -> Result<f32, JsError> {
+        self.trainer.update().map(|log| log.entropy).map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// One batch-1 greedy action on the plain-Rust path.
+    pub fn infer(&self) -> usize {
+        self.trainer.policy().greedy(&self.obs)
+    }
+}
