@@ -1,6 +1,6 @@
-//! `overtake campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd
-//! [--scenarios N] [--seed N] [--threads N] [--json]`: the paper's Table I for one track and
-//! opponent kind.
+//! `overtake campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd[,rl]
+//! [--policy FILE.safetensors] [--scenarios N] [--seed N] [--threads N] [--json]`: the paper's
+//! Table I for one track and opponent kind; `rl` runs the trained policy of `--policy`.
 
 use std::time::Instant;
 
@@ -10,8 +10,10 @@ use crate::args::{self, Spec};
 use crate::failure::Failure;
 use crate::inputs;
 
-const SPEC: Spec =
-    Spec { options: &["track", "opponent", "modes", "scenarios", "seed", "threads"], flags: &["json"] };
+const SPEC: Spec = Spec {
+    options: &["track", "opponent", "modes", "policy", "scenarios", "seed", "threads"],
+    flags: &["json"],
+};
 
 /// Most scenarios per mode accepted (a typo like 2600000 would otherwise run for days).
 const MAX_SCENARIOS: usize = 100_000;
@@ -28,8 +30,9 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let modes = modes_list
         .split(',')
         .map(|m| {
-            overtake::sim::Mode::preset(m.trim())
-                .ok_or_else(|| Failure::usage(format!("campaign: --modes entry `{m}` must be nr, ag or cd")))
+            overtake::sim::Mode::preset(m.trim()).ok_or_else(|| {
+                Failure::usage(format!("campaign: --modes entry `{m}` must be nr, ag, cd or rl"))
+            })
         })
         .collect::<Result<Vec<_>, _>>()?;
     let scenarios: usize = parsed.parse_or("scenarios", DEFAULT_SCENARIOS, "a whole number")?;
@@ -54,7 +57,16 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let name = track.name().to_owned();
     let setup = inputs::setup(&id, track, "campaign")?;
     let started = Instant::now();
-    let metrics = campaign::run(&setup, &spec).map_err(|e| Failure::runtime(format!("campaign: {e}")))?;
+    let selector = match (parsed.value("policy"), spec.modes.contains(&overtake::sim::Mode::Rl)) {
+        (Some(path), true) => Some(inputs::policy(path, "campaign")?),
+        (None, true) => return Err(Failure::usage("campaign: mode rl needs --policy FILE.safetensors")),
+        (Some(_), false) => {
+            return Err(Failure::usage("campaign: --policy is used only with mode rl in --modes"));
+        }
+        (None, false) => None,
+    };
+    let metrics = campaign::run_with(&setup, &spec, selector.as_ref())
+        .map_err(|e| Failure::runtime(format!("campaign: {e}")))?;
     let wall_s = started.elapsed().as_secs_f64();
     let rows: Vec<campaign::Row> =
         spec.modes.iter().zip(&metrics).map(|(m, ms)| campaign::row(m, ms)).collect();

@@ -97,7 +97,7 @@ pub fn mode(name: &str, weights: Option<&str>, command: &str) -> Result<Mode, Fa
         }
         (_, Some(_)) => Err(Failure::usage(format!("{command}: --weights goes with --mode custom"))),
         (name, None) => Mode::preset(name).ok_or_else(|| {
-            Failure::usage(format!("{command}: --mode `{name}` must be nr, ag, cd or custom"))
+            Failure::usage(format!("{command}: --mode `{name}` must be nr, ag, cd, rl or custom"))
         }),
     }
 }
@@ -106,4 +106,16 @@ pub fn mode(name: &str, weights: Option<&str>, command: &str) -> Result<Mode, Fa
 pub fn opponent_kind(name: &str, command: &str) -> Result<OpponentKind, Failure> {
     OpponentKind::from_name(name)
         .ok_or_else(|| Failure::usage(format!("{command}: --opponent `{name}` must be raceline or reactive")))
+}
+
+/// The trained policy in the checkpoint file `path` as a weight selector; errors name the file.
+pub fn policy(
+    path: &str,
+    command: &str,
+) -> Result<std::sync::Arc<dyn overtake::sim::WeightSelector>, Failure> {
+    let bytes =
+        std::fs::read(path).map_err(|e| Failure::usage(format!("{command}: --policy {path}: {e}")))?;
+    let selector = overtake::rl::PolicySelector::from_bytes(&bytes, path)
+        .map_err(|e| Failure::usage(format!("{command}: --policy {path}: {e}")))?;
+    Ok(std::sync::Arc::new(selector))
 }

@@ -22,6 +22,8 @@ mod raceline_cmd;
 mod run;
 #[cfg(not(target_arch = "wasm32"))]
 mod serve;
+#[cfg(not(target_arch = "wasm32"))]
+mod train;
 
 #[cfg(not(target_arch = "wasm32"))]
 const USAGE: &str = "\
@@ -40,8 +42,11 @@ commands:
       [--opponent raceline|reactive|none] [--gap M] [--offset M] [--ego-s M] [--ego-n M] [--seed N]
       [--distance M] [--no-respawn]) [--track FILE] [--trace FILE.csv|FILE.json] [--json]
                                                 run one scenario; print its metrics, link and digest
-  campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd [--scenarios N] [--seed N]
-      [--threads N] [--json]                    the paper's Table I for one track and opponent kind
+  campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd[,rl] [--policy FILE]
+      [--scenarios N] [--seed N] [--threads N] [--json]
+                                                the paper's Table I for one track and opponent kind
+  train [--track FILE|ID,...] [--steps N] [--envs N] [--seed N] [--threads N] --out FILE.safetensors
+      [--log FILE.jsonl] [--json]              train the RL behaviour selector with PPO
   raceline --track FILE [--vehicle FILE] --out FILE.json
                                                 optimise the raceline, write a track file caching it
   help                                          this text";
@@ -62,6 +67,7 @@ fn main() {
         "raceline" => raceline_cmd::main(rest),
         "run" => run::main(rest),
         "campaign" => campaign_cmd::main(rest),
+        "train" => train::main(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())

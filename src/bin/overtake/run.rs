@@ -1,5 +1,6 @@
-//! `overtake run (--link TEXT | --scenario FILE | flags) [--track FILE] [--trace FILE.csv|.json]
-//! [--json]`: runs one scenario to its end and prints its metrics, link and digest.
+//! `overtake run (--link TEXT | --scenario FILE | flags) [--track FILE] [--policy FILE]
+//! [--trace FILE.csv|.json] [--json]`: runs one scenario to its end and prints its metrics, link
+//! and digest; mode `rl` runs the trained policy of `--policy`.
 
 use std::path::Path;
 
@@ -12,7 +13,7 @@ use crate::inputs;
 const SPEC: Spec = Spec {
     options: &[
         "link", "scenario", "track", "trace", "mode", "weights", "opponent", "gap", "offset", "ego-s",
-        "ego-n", "seed", "distance",
+        "ego-n", "seed", "distance", "policy",
     ],
     flags: &["json", "no-respawn"],
 };
@@ -42,7 +43,13 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         )));
     }
     let setup = inputs::setup(&id, track, "run")?;
-    let mut world = World::new(setup, &scenario).map_err(|e| Failure::usage(format!("run: {e}")))?;
+    let mut world = match (scenario.mode, parsed.value("policy")) {
+        (sim::Mode::Rl, Some(path)) => World::with_selector(setup, &scenario, inputs::policy(path, "run")?),
+        (sim::Mode::Rl, None) => return Err(Failure::usage("run: mode rl needs --policy FILE.safetensors")),
+        (_, Some(_)) => return Err(Failure::usage("run: --policy is used only with mode rl")),
+        (_, None) => World::new(setup, &scenario),
+    }
+    .map_err(|e| Failure::usage(format!("run: {e}")))?;
     let trace_path = parsed.value("trace");
     if trace_path.is_some() {
         world.record_trace();

@@ -1,0 +1,90 @@
+//! `overtake train --track FILE|ID[,…] [--steps N] [--envs N] [--seed N] [--threads N]
+//! --out FILE.safetensors [--log FILE.jsonl] [--json]`: trains the RL behaviour selector with
+//! PPO on the given tracks (default: the project's own training tracks) and writes the checkpoint.
+
+use std::io::Write;
+use std::path::Path;
+use std::time::Instant;
+
+use overtake::rl::training::{self, RaceTraining};
+
+use crate::args::{self, Spec};
+use crate::failure::Failure;
+use crate::inputs;
+
+const SPEC: Spec =
+    Spec { options: &["track", "steps", "envs", "seed", "threads", "out", "log"], flags: &["json"] };
+
+/// The project's own tracks, unseen by evaluation on the real circuits.
+pub const TRAINING_TRACKS: &str = "training_park,oval,banked_oval";
+/// Default environment steps: about 25 minutes on this repository's 2-core machine.
+const DEFAULT_STEPS: u64 = 400_000;
+/// Most environment steps accepted.
+const MAX_STEPS: u64 = 1_000_000_000;
+
+/// Runs `overtake train` with the arguments after the subcommand name.
+pub fn main(argv: &[String]) -> Result<(), Failure> {
+    let parsed = args::parse("train", argv, &SPEC)?;
+    let out = parsed.value("out").ok_or("train: --out FILE.safetensors is required")?;
+    let steps: u64 = parsed.parse_or("steps", DEFAULT_STEPS, "a whole number")?;
+    if !(1..=MAX_STEPS).contains(&steps) {
+        return Err(Failure::usage(format!("train: --steps {steps} must be within 1..={MAX_STEPS}")));
+    }
+    let envs: usize = parsed.parse_or("envs", 8, "a whole number")?;
+    if !(1..=256).contains(&envs) {
+        return Err(Failure::usage(format!("train: --envs {envs} must be within 1..=256")));
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads: usize = parsed.parse_or("threads", cores, "a whole number")?;
+    if !(1..=256).contains(&threads) {
+        return Err(Failure::usage(format!("train: --threads {threads} must be within 1..=256")));
+    }
+    let seed: u64 = parsed.parse_or("seed", 1, "a whole number")?;
+    let mut setups = Vec::new();
+    let mut ids = Vec::new();
+    for value in parsed.value("track").unwrap_or(TRAINING_TRACKS).split(',') {
+        let (id, track) = inputs::track_by_path_or_id(value.trim(), "train")?;
+        setups.push(inputs::setup(&id, track, "train")?);
+        ids.push(id);
+    }
+    let log_path = parsed.value("log").map_or_else(|| Path::new(out).with_extension("jsonl"), Into::into);
+    let mut log = std::fs::File::create(&log_path)
+        .map_err(|e| Failure::runtime(format!("train: --log {}: {e}", log_path.display())))?;
+    let mut training = RaceTraining::new(seed, steps);
+    training.envs = envs;
+    training.ppo.threads = threads;
+    let started = Instant::now();
+    let json = parsed.flag("json");
+    let mut write_error = None;
+    let checkpoint = training::train(&setups, &training, |update| {
+        if let Err(e) = update.write_json_line(&mut log) {
+            write_error.get_or_insert(e);
+        }
+        if !json {
+            eprintln!("{}", update.to_json_line());
+        }
+    })
+    .map_err(|e| Failure::runtime(format!("train: {e}")))?;
+    if let Some(e) = write_error {
+        return Err(Failure::runtime(format!("train: --log {}: {e}", log_path.display())));
+    }
+    log.flush().map_err(|e| Failure::runtime(format!("train: --log {}: {e}", log_path.display())))?;
+    checkpoint.save(Path::new(out)).map_err(|e| Failure::runtime(format!("train: --out {out}: {e}")))?;
+    let wall_s = started.elapsed().as_secs_f64();
+    if json {
+        let summary = serde_json::json!({
+            "out": out,
+            "log": log_path.display().to_string(),
+            "tracks": ids,
+            "env_steps": checkpoint.env_steps,
+            "envs": envs,
+            "threads": threads,
+            "seed": seed,
+            "wall_s": wall_s,
+        });
+        println!("{summary}");
+    } else {
+        println!("trained {} steps on {} in {wall_s:.0} s: {out}", checkpoint.env_steps, ids.join(", "));
+    }
+    Ok(())
+}

@@ -1,0 +1,69 @@
+//! A trained policy as the World's weight selector (mode `rl`): every step it observes the
+//! world, scores the library's weight sets and picks the most probable one.
+
+use super::checkpoint::Checkpoint;
+use super::observation::{RACE_SPEC, observe};
+use super::race_env::Action;
+use super::{Policy, RlError};
+use crate::planner::WeightSet;
+use crate::sim::{WeightSelector, World};
+
+/// The greedy policy over its action library.
+pub struct PolicySelector {
+    policy: Policy,
+    library: Vec<Action>,
+    name: String,
+}
+
+impl std::fmt::Debug for PolicySelector {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "PolicySelector({}, {} actions)", self.name, self.library.len())
+    }
+}
+
+impl PolicySelector {
+    /// The selector of a checkpoint read from `bytes` (`name` labels it in errors and traces):
+    /// the observation spec must be this build's racing one, and the stored action library must
+    /// list one weight set per action.
+    pub fn from_bytes(bytes: &[u8], name: &str) -> Result<PolicySelector, RlError> {
+        let unchecked = Checkpoint::from_bytes_unchecked(bytes)?;
+        let actions = unchecked.policy.actions();
+        let checkpoint = Checkpoint::from_bytes(bytes, &RACE_SPEC, actions)?;
+        let library: Vec<Action> = serde_json::from_str(&checkpoint.action_library).map_err(|e| {
+            RlError::Corrupt(format!("action_library is not a list of named weight sets: {e}"))
+        })?;
+        if library.len() != actions {
+            return Err(RlError::Mismatch {
+                field: "action_library".to_owned(),
+                expected: format!("{actions} weight sets (one per action)"),
+                found: library.len().to_string(),
+            });
+        }
+        for a in &library {
+            WeightSet::from_array(a.weights.as_array())
+                .map_err(|e| RlError::Corrupt(format!("action_library `{}`: {e}", a.name)))?;
+        }
+        Ok(PolicySelector { policy: checkpoint.policy, library, name: name.to_owned() })
+    }
+
+    /// The library the actions index.
+    pub fn library(&self) -> &[Action] {
+        &self.library
+    }
+
+    /// The action probabilities in `world` now (library order).
+    pub fn probabilities(&self, world: &World) -> Vec<f32> {
+        self.policy.probabilities(&observe(world))
+    }
+}
+
+impl WeightSelector for PolicySelector {
+    fn select(&self, world: &World) -> (usize, WeightSet) {
+        let index = self.policy.greedy(&observe(world)).min(self.library.len() - 1);
+        (index, self.library[index].weights)
+    }
+
+    fn name(&self) -> &str {
+        &self.name
+    }
+}
