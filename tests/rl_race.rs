@@ -1,0 +1,101 @@
+//! The racing agent end to end: a checkpoint as the World's weight selector (greedy over its
+//! library, errors that name the field), a short training run on the shipped training tracks that
+//! repeats exactly whatever the thread count; natively and in Node.
+
+use std::sync::Arc;
+
+use overtake::planner::PlannerConfig;
+use overtake::rl::observation::{RACE_SPEC, observe};
+use overtake::rl::race_env::paper_library;
+use overtake::rl::training::{self, RaceTraining};
+use overtake::rl::{Checkpoint, ObsSpec, Policy, PolicyConfig, PolicySelector};
+use overtake::sim::{EgoStart, Mode, OpponentKind, OpponentStart, Scenario, Setup, WeightSelector, World};
+use overtake::track::shipped;
+use wasm_bindgen_test::wasm_bindgen_test;
+
+fn setup(id: &str) -> Arc<Setup> {
+    Arc::new(Setup::new(id, shipped::shipped(id).unwrap().unwrap(), PlannerConfig::default()).unwrap())
+}
+
+fn checkpoint_bytes(spec: ObsSpec, library: &str, seed: u64) -> Vec<u8> {
+    let policy = Policy::new(spec, 3, PolicyConfig::default(), seed).unwrap();
+    Checkpoint { policy, action_library: library.to_owned(), ppo: None, env_steps: 0 }.to_bytes().unwrap()
+}
+
+fn library_json() -> String {
+    serde_json::to_string(&paper_library()).unwrap()
+}
+
+fn rl_scenario() -> Scenario {
+    Scenario {
+        track: "oval".to_owned(),
+        seed: 2,
+        ego: EgoStart { s_m: 0.0, n_m: 0.0, v_mps: None },
+        mode: Mode::Rl,
+        opponents: vec![OpponentStart { kind: OpponentKind::Reactive, gap_m: 40.0, n_m: 1.0, v_mps: None }],
+        respawn: true,
+        distance_m: Some(600.0),
+    }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_checkpoint_selects_the_most_probable_set_and_replays_exactly() {
+    let bytes = checkpoint_bytes(RACE_SPEC, &library_json(), 4);
+    let selector = Arc::new(PolicySelector::from_bytes(&bytes, "test policy").unwrap());
+    assert_eq!(selector.library().iter().map(|a| a.name.as_str()).collect::<Vec<_>>(), ["nr", "ag", "cd"]);
+    let setup = setup("oval");
+    let mut world = World::with_selector(Arc::clone(&setup), &rl_scenario(), selector.clone()).unwrap();
+    for _ in 0..5 {
+        world.step();
+    }
+    let p = selector.probabilities(&world);
+    assert!((p.iter().sum::<f32>() - 1.0).abs() < 1e-5, "{p:?}");
+    let best = (0..3).max_by(|&a, &b| p[a].total_cmp(&p[b])).unwrap();
+    let (index, weights) = selector.select(&world);
+    assert_eq!(index, best);
+    assert_eq!(weights, paper_library()[best].weights);
+    assert_eq!(observe(&world).len(), RACE_SPEC.len());
+    let run = || {
+        let mut w = World::with_selector(Arc::clone(&setup), &rl_scenario(), selector.clone()).unwrap();
+        w.run();
+        (w.digest(), w.metrics.clone())
+    };
+    assert_eq!(run(), run());
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_checkpoint_that_does_not_fit_is_refused_by_name() {
+    let cartpole = ObsSpec { version: 1, ego: 4, opponent: 0, track_channels: 0, track_points: 0 };
+    let err = PolicySelector::from_bytes(&checkpoint_bytes(cartpole, &library_json(), 1), "p").unwrap_err();
+    assert!(err.to_string().contains("obs_spec.ego is 4 in the checkpoint, expected 7"), "{err}");
+    let two = serde_json::to_string(&paper_library()[..2]).unwrap();
+    let err = PolicySelector::from_bytes(&checkpoint_bytes(RACE_SPEC, &two, 1), "p").unwrap_err();
+    assert!(err.to_string().contains("action_library"), "{err}");
+    let err = PolicySelector::from_bytes(&checkpoint_bytes(RACE_SPEC, "not json", 1), "p").unwrap_err();
+    assert!(err.to_string().contains("action_library is not a list"), "{err}");
+    let err = PolicySelector::from_bytes(b"\x08\0\0\0\0\0\0\0{}garbage", "p").unwrap_err();
+    assert!(err.to_string().contains("corrupt"), "{err}");
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_short_training_run_is_deterministic_whatever_the_thread_count() {
+    let setups = [setup("oval"), setup("training_park")];
+    let mut training = RaceTraining::new(3, 256);
+    training.envs = 2;
+    training.ppo.n_steps = 64;
+    training.ppo.minibatch_size = 64;
+    training.ppo.threads = 1;
+    let mut logs = Vec::new();
+    let a = training::train(&setups, &training, |log| logs.push(log.clone())).unwrap();
+    assert_eq!(a.env_steps, 256);
+    assert_eq!(logs.len(), 2);
+    assert!(logs.iter().all(|l| l.entropy > 0.0 && l.entropy <= 3f32.ln() + 1e-5), "{logs:?}");
+    training.ppo.threads = 2;
+    let mut again = Vec::new();
+    let b = training::train(&setups, &training, |log| again.push(log.clone())).unwrap();
+    assert_eq!(a.policy.named_params().unwrap(), b.policy.named_params().unwrap(), "thread count changed it");
+    let strip = |l: &overtake::rl::UpdateLog| overtake::rl::UpdateLog { wall_s: 0.0, ..l.clone() };
+    assert_eq!(logs.iter().map(strip).collect::<Vec<_>>(), again.iter().map(strip).collect::<Vec<_>>());
+    let library: Vec<overtake::rl::race_env::Action> = serde_json::from_str(&a.action_library).unwrap();
+    assert_eq!(library, paper_library());
+}
