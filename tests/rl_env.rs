@@ -107,13 +107,14 @@ fn inside_the_zone_the_gap_and_closeness_count_and_the_lateral_term_is_off() {
     let id = world.cars[1].id;
     let before = Snapshot { progress_m: world.ego_progress_m() - 15.0, opponent: Some((id, -9.0)) };
     let terms = reward(&config, &before, &world, false, Outcome::Running);
-    assert!((terms.progress - 15.0 / 30.0).abs() < 1e-12, "{terms:?}");
+    assert!((terms.progress - config.progress * 15.0 / 30.0).abs() < 1e-12, "{terms:?}");
     // Δ went from −9 to −7 m: +2 m closed, at a 10 m scale.
-    assert!((terms.gap - 0.2).abs() < 1e-9, "{terms:?}");
-    assert!((terms.closeness - -(1.0 - 1.0 / 3.5)).abs() < 1e-9, "{terms:?}");
+    assert!((terms.gap - config.gap * 0.2).abs() < 1e-9, "{terms:?}");
+    assert!((terms.closeness - -config.closeness * (1.0 - 1.0 / 3.5)).abs() < 1e-9, "{terms:?}");
     assert_eq!(terms.lateral, 0.0);
     let v_target = world.setup().ego_reference.profile().v_at(100.0);
-    assert!(terms.velocity < 0.0 && (terms.velocity + 0.2 * (v_target - 30.0).abs() / 10.0).abs() < 0.05);
+    let expected = -config.velocity * (v_target - 30.0).abs() / 10.0;
+    assert!(terms.velocity < 0.0 && (terms.velocity - expected).abs() < 0.01 * config.velocity * 10.0);
     assert_eq!(terms.outcome, 0.0);
 }
 
@@ -127,7 +128,7 @@ fn outside_the_zone_only_lateral_progress_and_velocity_count() {
     let terms = reward(&config, &before, &world, true, Outcome::Failure);
     assert_eq!(terms.gap, 0.0);
     assert_eq!(terms.closeness, 0.0);
-    assert!((terms.lateral - -0.05 * (2.0f64 / 5.0).powi(2)).abs() < 1e-12, "{terms:?}");
+    assert!((terms.lateral - -config.lateral * (2.0f64 / 5.0).powi(2)).abs() < 1e-12, "{terms:?}");
     assert_eq!(terms.progress, 0.0);
     assert_eq!(terms.fallback, -config.fallback);
     assert_eq!(terms.outcome, -config.outcome);

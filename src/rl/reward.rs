@@ -44,14 +44,17 @@ pub struct RewardConfig {
 
 impl Default for RewardConfig {
     fn default() -> RewardConfig {
+        // Episode returns of a few units: at ten times these, returns of 50-80 made the value
+        // loss (about 250) swamp the policy's gradient in the shared encoders, and training
+        // drifted into collisions.
         RewardConfig {
-            progress: 1.0,
-            velocity: 0.2,
-            lateral: 0.05,
-            gap: 1.0,
-            closeness: 1.0,
-            outcome: 10.0,
-            fallback: 1.0,
+            progress: 0.1,
+            velocity: 0.02,
+            lateral: 0.005,
+            gap: 0.1,
+            closeness: 0.1,
+            outcome: 1.0,
+            fallback: 0.1,
         }
     }
 }

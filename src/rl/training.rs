@@ -23,8 +23,8 @@ pub struct RaceTraining {
 }
 
 impl RaceTraining {
-    /// The defaults for `total_steps` environment steps from `seed`: 8 environments of 128 steps
-    /// per rollout (1024 steps, about 6 min of racing, per update), minibatches of 256, 4 epochs,
+    /// The defaults for `total_steps` environment steps from `seed`: 8 environments of 256 steps
+    /// per rollout (2048 steps, about 12 min of racing, per update), minibatches of 256, 4 epochs,
     /// Adam at 3e-4 annealed to 0, γ 0.99 (a 35 s horizon), λ 0.95, clip 0.2, entropy 0.01.
     pub fn new(seed: u64, total_steps: u64) -> RaceTraining {
         RaceTraining {
@@ -32,7 +32,7 @@ impl RaceTraining {
             ppo: PpoConfig {
                 seed,
                 total_steps,
-                n_steps: 128,
+                n_steps: 256,
                 minibatch_size: 256,
                 epochs: 4,
                 learning_rate: 3e-4,
