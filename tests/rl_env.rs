@@ -219,24 +219,33 @@ fn a_selector_world_drives_with_the_selected_weights() {
 }
 
 #[wasm_bindgen_test(unsupported = test)]
-fn a_completed_overtake_ends_the_episode_as_a_rewarded_truncation() {
+fn a_completed_overtake_is_rewarded_once_and_the_episode_goes_on() {
     let mut env = env();
     // A slow reactive car 30 m ahead, offset to the left: CD passes it.
     let slow = OpponentStart { kind: OpponentKind::Reactive, gap_m: 30.0, n_m: 2.5, v_mps: Some(25.0) };
     let ego = EgoStart { s_m: 0.0, n_m: 0.0, v_mps: None };
     env.reset_to(0, &scenario("oval", Mode::Nr, ego, vec![slow])).unwrap();
+    let mut rewarded = Vec::new();
     let mut last = None;
-    for _ in 0..150 {
+    for k in 0..200 {
         let t = env.step(2);
+        if env.last_terms.outcome != 0.0 {
+            rewarded.push((k, env.last_terms.outcome));
+        }
         if t.terminated || t.truncated {
-            last = Some(t);
+            last = Some((k, t));
             break;
         }
     }
-    let last = last.expect("the episode ended");
+    let (k, last) = last.expect("the episode ended");
+    assert_eq!(rewarded.len(), 1, "{rewarded:?}");
+    assert_eq!(rewarded[0].1, RewardConfig::default().outcome);
+    // The episode runs on past the overtake (here to the end of the oval's lap), flagged a
+    // success.
+    assert!(rewarded[0].0 + 10 < k, "{rewarded:?}, ended at {k}");
+    assert_eq!(env.world().unwrap().end, Some(overtake::sim::End::Distance));
     assert!(last.info.success && !last.info.collision, "{:?}", last.info);
     assert!(last.truncated && !last.terminated);
-    assert_eq!(env.last_terms.outcome, RewardConfig::default().outcome);
     let err = env.reset_to(5, &scenario("oval", Mode::Nr, ego, vec![])).unwrap_err();
     assert!(err.contains("track index 5"), "{err}");
 }

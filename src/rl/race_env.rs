@@ -3,10 +3,10 @@
 //!
 //! An episode is one opponent ahead of the ego, drawn from the seed: a track of the training
 //! set, the opponent's kind (non-reactive or reactive, half each), the ego's start anywhere on
-//! the lap, the gap (20–80 m) and lateral offset (±2 m) as in the evaluation campaign. It ends
-//! with success once the ego is 15 m ahead of the opponent, with failure on a collision or the
-//! ego off the track, and is truncated after [`RaceEnvConfig::max_steps`]. Only a failure is a
-//! terminal state; success and the step limit are truncations (their value is bootstrapped).
+//! the lap, the gap (20–80 m) and lateral offset (±2 m) as in the evaluation campaign. The
+//! overtake succeeds once the ego is 15 m ahead of the opponent (rewarded then, once; the episode
+//! goes on); a collision or the ego off the track is a failure and ends the episode (terminal);
+//! otherwise it is truncated after [`RaceEnvConfig::max_steps`].
 
 use std::sync::Arc;
 
@@ -60,6 +60,8 @@ pub struct RaceEnv {
     before: Snapshot,
     opponent: Option<u32>,
     steps: usize,
+    /// The overtake has been rewarded this episode.
+    passed: bool,
     /// The last step's reward terms (for logs and tests).
     pub last_terms: RewardTerms,
 }
@@ -80,6 +82,7 @@ impl RaceEnv {
             before: Snapshot { progress_m: 0.0, opponent: None },
             opponent: None,
             steps: 0,
+            passed: false,
             last_terms: RewardTerms::default(),
         })
     }
@@ -103,6 +106,7 @@ impl RaceEnv {
         self.opponent = world.cars.get(1).map(|c| c.id);
         self.before = snapshot(&world, self.opponent);
         self.steps = 0;
+        self.passed = false;
         let obs = observe(&world);
         self.world = Some(world);
         obs
@@ -129,10 +133,11 @@ impl RaceEnv {
             || world.events[events_before..]
                 .iter()
                 .any(|e| matches!(e.kind, EventKind::OffTrack { car: 0, .. }));
-        let passed = self
-            .opponent
-            .and_then(|id| super::reward::ego_minus(world, id))
-            .is_some_and(|d| d >= OVERTAKE_AHEAD_M);
+        let passed = !self.passed
+            && self
+                .opponent
+                .and_then(|id| super::reward::ego_minus(world, id))
+                .is_some_and(|d| d >= OVERTAKE_AHEAD_M);
         if failed {
             Outcome::Failure
         } else if passed {
@@ -166,24 +171,23 @@ impl Env for RaceEnv {
         world.step();
         self.steps += 1;
         let outcome = self.outcome(&world, events_before);
+        self.passed |= outcome == Outcome::Success;
         let terms = reward(&self.config.reward, &self.before, &world, fallback, outcome);
         self.before = snapshot(&world, self.opponent);
         self.last_terms = terms;
-        // A success ends the episode as a truncation: the state after a completed overtake is
-        // still worth its future progress, and a terminal one would charge the agent that value
-        // for overtaking (it would learn to stay behind). A failure is terminal.
+        // The overtake's reward is paid once, when it completes, and the episode goes on to its
+        // step limit. Ending it there as a terminal state would charge the agent the future
+        // progress it forgoes by overtaking; ending it as a truncation leaves the value of the
+        // states after an overtake (never visited in training) to extrapolation, and a first run
+        // learned to overvalue them and drive into collisions.
         let terminated = outcome == Outcome::Failure;
-        let truncated = !terminated
-            && (outcome == Outcome::Success || self.steps >= self.config.max_steps || world.end.is_some());
+        let truncated = !terminated && (self.steps >= self.config.max_steps || world.end.is_some());
         let transition = Transition {
             obs: observe(&world),
             reward: terms.total() as f32,
             terminated,
             truncated,
-            info: StepInfo {
-                success: outcome == Outcome::Success,
-                collision: world.end == Some(End::Collision),
-            },
+            info: StepInfo { success: self.passed, collision: world.end == Some(End::Collision) },
         };
         self.world = Some(world);
         transition
