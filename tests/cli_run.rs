@@ -156,3 +156,40 @@ fn bad_input_exits_2_with_a_message_naming_it() {
         assert!(err.contains(needle) && err.lines().count() == 1, "{args:?}: {err}");
     }
 }
+
+#[test]
+fn mode_rl_runs_the_shipped_policy_or_a_given_one_and_refuses_bad_files() {
+    let link = OVAL_LINK.replace("mode=nr", "mode=rl");
+    let shipped = json(&overtake(&["run", "--link", &link, "--json"]));
+    let again = json(&overtake(&[
+        "run",
+        "--link",
+        &link,
+        "--policy",
+        "www/policies/overtake-rl.safetensors",
+        "--json",
+    ]));
+    assert_eq!(shipped["digest"], again["digest"], "the built-in policy is the shipped file");
+    assert_eq!(shipped["link"], link.as_str());
+    let bad = overtake(&["run", "--link", &link, "--policy", "Cargo.toml"]);
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("--policy Cargo.toml: corrupt checkpoint"), "{err}");
+    let stray = overtake(&["run", "--link", OVAL_LINK, "--policy", "Cargo.toml"]);
+    assert!(String::from_utf8_lossy(&stray.stderr).contains("only with mode rl"));
+    let rows = json(&overtake(&[
+        "campaign",
+        "--track",
+        "oval",
+        "--opponent",
+        "reactive",
+        "--modes",
+        "nr,rl",
+        "--scenarios",
+        "2",
+        "--json",
+    ]));
+    let modes: Vec<&str> =
+        rows["rows"].as_array().unwrap().iter().map(|r| r["mode"].as_str().unwrap()).collect();
+    assert_eq!(modes, ["nr", "rl"]);
+}

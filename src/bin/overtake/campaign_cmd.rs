@@ -1,6 +1,7 @@
 //! `overtake campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd[,rl]
 //! [--policy FILE.safetensors] [--scenarios N] [--seed N] [--threads N] [--json]`: the paper's
-//! Table I for one track and opponent kind; `rl` runs the trained policy of `--policy`.
+//! Table I for one track and opponent kind; `rl` runs the trained policy of `--policy` (default:
+//! the shipped one).
 
 use std::time::Instant;
 
@@ -58,8 +59,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let setup = inputs::setup(&id, track, "campaign")?;
     let started = Instant::now();
     let selector = match (parsed.value("policy"), spec.modes.contains(&overtake::sim::Mode::Rl)) {
-        (Some(path), true) => Some(inputs::policy(path, "campaign")?),
-        (None, true) => return Err(Failure::usage("campaign: mode rl needs --policy FILE.safetensors")),
+        (path, true) => Some(inputs::policy(path, "campaign")?),
         (Some(_), false) => {
             return Err(Failure::usage("campaign: --policy is used only with mode rl in --modes"));
         }

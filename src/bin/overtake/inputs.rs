@@ -108,14 +108,24 @@ pub fn opponent_kind(name: &str, command: &str) -> Result<OpponentKind, Failure>
         .ok_or_else(|| Failure::usage(format!("{command}: --opponent `{name}` must be raceline or reactive")))
 }
 
-/// The trained policy in the checkpoint file `path` as a weight selector; errors name the file.
+/// The policy shipped with the page (`www/policies/`), built into the binary so that a link in
+/// mode `rl` replays here exactly as on the page.
+pub const SHIPPED_POLICY: &[u8] = include_bytes!("../../../www/policies/overtake-rl.safetensors");
+
+/// The trained policy in the checkpoint file `path` (default: the shipped one) as a weight
+/// selector; errors name the file.
 pub fn policy(
-    path: &str,
+    path: Option<&str>,
     command: &str,
 ) -> Result<std::sync::Arc<dyn overtake::sim::WeightSelector>, Failure> {
-    let bytes =
-        std::fs::read(path).map_err(|e| Failure::usage(format!("{command}: --policy {path}: {e}")))?;
-    let selector = overtake::rl::PolicySelector::from_bytes(&bytes, path)
-        .map_err(|e| Failure::usage(format!("{command}: --policy {path}: {e}")))?;
+    let (bytes, name) = match path {
+        Some(path) => (
+            std::fs::read(path).map_err(|e| Failure::usage(format!("{command}: --policy {path}: {e}")))?,
+            path,
+        ),
+        None => (SHIPPED_POLICY.to_vec(), "www/policies/overtake-rl.safetensors"),
+    };
+    let selector = overtake::rl::PolicySelector::from_bytes(&bytes, name)
+        .map_err(|e| Failure::usage(format!("{command}: --policy {name}: {e}")))?;
     Ok(std::sync::Arc::new(selector))
 }

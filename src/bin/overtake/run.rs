@@ -1,6 +1,6 @@
 //! `overtake run (--link TEXT | --scenario FILE | flags) [--track FILE] [--policy FILE]
 //! [--trace FILE.csv|.json] [--json]`: runs one scenario to its end and prints its metrics, link
-//! and digest; mode `rl` runs the trained policy of `--policy`.
+//! and digest; mode `rl` runs the trained policy of `--policy` (default: the shipped one).
 
 use std::path::Path;
 
@@ -44,8 +44,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     }
     let setup = inputs::setup(&id, track, "run")?;
     let mut world = match (scenario.mode, parsed.value("policy")) {
-        (sim::Mode::Rl, Some(path)) => World::with_selector(setup, &scenario, inputs::policy(path, "run")?),
-        (sim::Mode::Rl, None) => return Err(Failure::usage("run: mode rl needs --policy FILE.safetensors")),
+        (sim::Mode::Rl, path) => World::with_selector(setup, &scenario, inputs::policy(path, "run")?),
         (_, Some(_)) => return Err(Failure::usage("run: --policy is used only with mode rl")),
         (_, None) => World::new(setup, &scenario),
     }
