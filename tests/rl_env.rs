@@ -239,3 +239,33 @@ fn a_completed_overtake_ends_the_episode_as_a_rewarded_truncation() {
     let err = env.reset_to(5, &scenario("oval", Mode::Nr, ego, vec![])).unwrap_err();
     assert!(err.contains("track index 5"), "{err}");
 }
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_running_world_hands_its_weights_to_a_selector_and_takes_them_back() {
+    let setup = setup("oval");
+    let ego = EgoStart { s_m: 0.0, n_m: 0.0, v_mps: None };
+    let nr = scenario("oval", Mode::Nr, ego, vec![opponent(40.0, 1.0)]);
+    let mut world = World::new(Arc::clone(&setup), &nr).unwrap();
+    for _ in 0..5 {
+        world.step();
+    }
+    // The switch re-plans the current step with the selected set, as a weight change does.
+    let mut by_hand = world.clone();
+    world.set_selector(Some(Arc::new(Always(2, WeightSet::CD))));
+    by_hand.set_ego_weights(WeightSet::CD);
+    assert_eq!(world.selection, Some(2));
+    assert_eq!(world.ego().plan.as_ref().map(|p| p.chosen), by_hand.ego().plan.as_ref().map(|p| p.chosen));
+    for _ in 0..10 {
+        world.step();
+        by_hand.step();
+    }
+    assert_eq!(world.ego().state, by_hand.ego().state);
+    assert_eq!(world.digest(), by_hand.digest());
+    // Taken back: no selection, the last set stays until the caller gives new weights.
+    world.set_selector(None);
+    assert_eq!(world.selection, None);
+    assert_eq!(world.ego().weights, WeightSet::CD);
+    world.set_ego_weights(WeightSet::NR);
+    world.step();
+    assert_eq!((world.selection, world.ego().weights), (None, WeightSet::NR));
+}

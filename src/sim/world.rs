@@ -254,6 +254,21 @@ impl World {
         self.ego_planned = true;
     }
 
+    /// Hands the ego's weights to `selector` from now on (it picks the current step's set at
+    /// once and the ego re-plans with it), or with `None` takes them back: the ego keeps the
+    /// last selected weights until [`World::set_ego_weights`] and `selection` is cleared. The
+    /// page switches a running race into and out of mode `rl` this way.
+    pub fn set_selector(&mut self, selector: Option<Arc<dyn WeightSelector>>) {
+        self.selector = selector;
+        match self.selector.as_ref().map(|s| s.select(self)) {
+            Some((index, weights)) => {
+                self.selection = Some(index);
+                self.set_ego_weights(weights);
+            }
+            None => self.selection = None,
+        }
+    }
+
     /// Plans the ego's current step with `weights` (a [`World::driven`] world's action).
     pub fn plan_ego(&mut self, weights: WeightSet) {
         self.set_ego_weights(weights);
