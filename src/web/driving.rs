@@ -15,15 +15,25 @@ impl Sandbox {
     /// Advances the race one planning step (0.35 s) and plans the next (nothing once it is over).
     pub fn step(&mut self) {
         if let Some(race) = self.race_mut() {
-            race.world.step();
+            race.step();
         }
     }
 
-    /// Uses the preset `name` (nr, ag or cd) and re-plans the current step.
+    /// Uses the preset `name` (nr, ag or cd), or the loaded policy (rl), and re-plans the
+    /// current step; later races start in that mode. Mode rl without a policy is an error and
+    /// nothing changes.
     #[wasm_bindgen(js_name = setMode)]
     pub fn set_mode(&mut self, name: &str) -> Result<(), JsError> {
+        if name == "rl" {
+            let policy = self.policy.clone().ok_or_else(|| JsError::new("mode rl: no policy is loaded"))?;
+            self.rl = true;
+            if let Some(race) = self.race_mut() {
+                race.set_policy(policy);
+            }
+            return Ok(());
+        }
         let weights = WeightSet::preset(name)
-            .ok_or_else(|| JsError::new(&format!("mode `{name}` must be nr, ag or cd")))?;
+            .ok_or_else(|| JsError::new(&format!("mode `{name}` must be nr, ag, cd or rl")))?;
         self.apply_weights(weights);
         Ok(())
     }
@@ -40,9 +50,11 @@ impl Sandbox {
         Ok(())
     }
 
-    /// The weights in use, `[w_rl, w_v, w_a, w_pr, w_c]`.
+    /// The weights in use, `[w_rl, w_v, w_a, w_pr, w_c]`: in mode rl the set the policy chose
+    /// for the current step.
     pub fn weights(&self) -> Vec<f64> {
-        self.weights.as_array().to_vec()
+        let chosen = self.race().filter(|_| self.rl).map(|r| r.world.ego().weights);
+        chosen.unwrap_or(self.weights).as_array().to_vec()
     }
 
     /// Shows infeasible candidates in grey (else hides them).
@@ -153,7 +165,9 @@ impl Sandbox {
 }
 
 impl Sandbox {
-    fn apply_weights(&mut self, weights: WeightSet) {
+    /// Uses `weights` for the ego (leaving mode rl) now and in later races.
+    pub(super) fn apply_weights(&mut self, weights: WeightSet) {
+        self.rl = false;
         self.weights = weights;
         if let Some(race) = self.race_mut() {
             race.set_ego_weights(weights);

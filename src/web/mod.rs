@@ -7,6 +7,7 @@
 
 mod bench;
 mod driving;
+mod policy;
 mod race;
 mod render;
 mod render_plan;
@@ -21,7 +22,8 @@ use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 use crate::geometry::SmoothLoop;
 use crate::planner::{PlannerConfig, WeightSet};
-use crate::sim::{Car, Setup};
+use crate::rl::PolicySelector;
+use crate::sim::{Car, Mode, Setup};
 use crate::track::speed_profile::{self, SpeedProfile};
 use crate::track::{Track, shipped};
 use crate::vehicle::Vehicle;
@@ -70,8 +72,12 @@ pub struct Sandbox {
     show_infeasible: bool,
     /// Camera follows the car (else the whole track is shown).
     follow: bool,
-    /// Weights the ego plans with (kept across track changes).
+    /// Weights the ego plans with outside mode rl (kept across track changes).
     weights: WeightSet,
+    /// The policy of mode rl, once loaded.
+    policy: Option<Arc<PolicySelector>>,
+    /// The ego is in mode rl (kept across track changes; needs `policy`).
+    rl: bool,
     /// The step fraction last drawn, so probes report where things are on screen.
     fraction: Cell<f64>,
 }
@@ -98,13 +104,15 @@ impl Sandbox {
             show_infeasible: false,
             follow: true,
             weights: WeightSet::NR,
+            policy: None,
+            rl: false,
             fraction: Cell::new(0.0),
         })
     }
 
     /// Parses `text` (project JSON or racetrack-database CSV) labelled `file` and makes it the
-    /// current track, with the default race on it (the ego at s = 0 with the current weights,
-    /// one reactive opponent 60 m ahead). The track's id in scenarios is the file's stem. On
+    /// current track, with the default race on it (the ego at s = 0 in the current mode, one
+    /// reactive opponent 60 m ahead). The track's id in scenarios is the file's stem. On
     /// error the current track stays and the error names file, line, column.
     #[wasm_bindgen(js_name = loadTrack)]
     pub fn load_track(&mut self, file: &str, text: &str) -> Result<(), JsError> {
@@ -114,8 +122,10 @@ impl Sandbox {
         let setup =
             Setup::new(&shipped::id_from_path(file), track.clone(), PlannerConfig::default()).map(Arc::new);
         let raceline = setup.as_ref().map(|s| raceline_view(&track, &self.vehicle, s.ego_reference.line()));
+        let (mode, policy) =
+            if self.rl { (Mode::Rl, self.policy.clone()) } else { (race::mode_of(self.weights), None) };
         let race = match &setup {
-            Ok(setup) => Some(Race::paper(Arc::clone(setup), self.weights).map_err(|e| JsError::new(&e))?),
+            Ok(setup) => Some(Race::paper(Arc::clone(setup), mode, policy).map_err(|e| JsError::new(&e))?),
             Err(_) => None,
         };
         let edges = [track.left_edge(), track.right_edge()];

@@ -3,16 +3,19 @@
 //!
 //! The scenario is kept beside the world because the page changes the ego's weights live: the
 //! world re-plans its current step, while the scenario's mode follows the selector so that a
-//! reset, `runToEnd` and the link replay from the start with the weights now selected.
+//! reset, `runToEnd` and the link replay from the start with the weights now selected. In mode
+//! rl the race also keeps the policy (a reset needs it) and what it chose at every step.
 
 use std::sync::Arc;
 
 use serde_json::json;
 use wasm_bindgen::prelude::*;
 
+use super::policy::PolicyTrace;
 use super::{Sandbox, render_race};
 use crate::planner::{FrenetState, PLANNING_STEP_S, WeightSet};
-use crate::sim::{Car, Mode, OpponentKind, OpponentStart, Scenario, Setup, World, link};
+use crate::rl::PolicySelector;
+use crate::sim::{Car, Mode, OpponentKind, OpponentStart, Scenario, Setup, WeightSelector, World, link};
 
 /// The world on the current track and the scenario it was built from.
 pub struct Race {
@@ -20,20 +23,59 @@ pub struct Race {
     pub scenario: Scenario,
     /// The running world.
     pub world: World,
+    /// The policy selecting the ego's weights while the scenario's mode is rl.
+    policy: Option<Arc<PolicySelector>>,
+    /// What the policy chose at each step, and its probabilities now.
+    pub policy_trace: PolicyTrace,
 }
 
 impl Race {
-    /// The race of `scenario` on `setup`; the error names the scenario field at fault.
-    pub fn new(setup: Arc<Setup>, scenario: Scenario) -> Result<Race, String> {
-        let world = World::new(setup, &scenario)?;
-        Ok(Race { scenario, world })
+    /// The race of `scenario` on `setup`, with `policy` selecting the ego's weights when the
+    /// mode is rl (ignored otherwise); the error names the scenario field at fault, or says
+    /// that mode rl has no policy.
+    pub fn new(
+        setup: Arc<Setup>,
+        scenario: Scenario,
+        policy: Option<Arc<PolicySelector>>,
+    ) -> Result<Race, String> {
+        let policy = match (scenario.mode, policy) {
+            (Mode::Rl, Some(p)) => Some(p),
+            (Mode::Rl, None) => return Err("mode rl: no policy is loaded".to_owned()),
+            _ => None,
+        };
+        let world = match &policy {
+            Some(p) => World::with_selector(setup, &scenario, Arc::clone(p) as Arc<dyn WeightSelector>)?,
+            None => World::new(setup, &scenario)?,
+        };
+        let mut race = Race { scenario, world, policy, policy_trace: PolicyTrace::default() };
+        race.record_selection();
+        Ok(race)
     }
 
     /// The default race on `setup`: the paper's scenario (ego at s = 0, one reactive opponent
-    /// 60 m ahead on the raceline, respawn on) with the ego planning with `weights`.
-    pub fn paper(setup: Arc<Setup>, weights: WeightSet) -> Result<Race, String> {
-        let scenario = Scenario::paper(&setup.track_id, OpponentKind::Reactive, mode_of(weights));
-        Race::new(setup, scenario)
+    /// 60 m ahead on the raceline, respawn on) with the ego in `mode` (rl needs `policy`).
+    pub fn paper(setup: Arc<Setup>, mode: Mode, policy: Option<Arc<PolicySelector>>) -> Result<Race, String> {
+        let scenario = Scenario::paper(&setup.track_id, OpponentKind::Reactive, mode);
+        Race::new(setup, scenario, policy)
+    }
+
+    /// Advances one step (nothing once over) and records the policy's choice for the next.
+    pub fn step(&mut self) {
+        self.world.step();
+        self.record_selection();
+    }
+
+    /// Hands the ego's weights to `policy` now (re-planning its current step) and for later
+    /// resets (mode rl).
+    pub fn set_policy(&mut self, policy: Arc<PolicySelector>) {
+        self.scenario.mode = Mode::Rl;
+        self.world.set_selector(Some(Arc::clone(&policy) as Arc<dyn WeightSelector>));
+        self.policy = Some(policy);
+        self.record_selection();
+    }
+
+    fn record_selection(&mut self) {
+        self.policy_trace.record(&self.world, self.policy.as_deref());
     }
 
     /// Car `car`'s state as drawn `fraction` (0..1) of the way through the current step. Once
@@ -47,10 +89,15 @@ impl Race {
         }
     }
 
-    /// Uses `weights` for the ego now (re-planning its current step) and for later resets.
+    /// Uses `weights` for the ego now (re-planning its current step) and for later resets,
+    /// leaving mode rl if the race was in it.
     pub fn set_ego_weights(&mut self, weights: WeightSet) {
+        if self.policy.take().is_some() {
+            self.world.set_selector(None);
+        }
         self.scenario.mode = mode_of(weights);
         self.world.set_ego_weights(weights);
+        self.record_selection();
     }
 
     /// Arc-length gap s_opp − s_ego (m) to the opponent nearest along the track, if any. Every
@@ -112,7 +159,7 @@ pub fn name_form_field(message: &str) -> String {
 }
 
 /// A JSON value as a JavaScript object (serde_json's text always parses).
-fn to_js(value: &serde_json::Value) -> JsValue {
+pub fn to_js(value: &serde_json::Value) -> JsValue {
     js_sys::JSON::parse(&value.to_string()).unwrap_or(JsValue::NULL)
 }
 
@@ -188,7 +235,8 @@ impl Sandbox {
         let scenario =
             scenario_from_form(&race.scenario, kind, gap, offset, seed).map_err(|e| JsError::new(&e))?;
         let setup = Arc::clone(race.world.setup());
-        let new = Race::new(setup, scenario).map_err(|e| JsError::new(&name_form_field(&e)))?;
+        let new = Race::new(setup, scenario, race.policy.clone())
+            .map_err(|e| JsError::new(&name_form_field(&e)))?;
         self.set_race(new);
         Ok(())
     }
@@ -197,8 +245,8 @@ impl Sandbox {
     #[wasm_bindgen(js_name = resetRace)]
     pub fn reset_race(&mut self) -> Result<(), JsError> {
         let race = self.race_or_error()?;
-        let new =
-            Race::new(Arc::clone(race.world.setup()), race.scenario.clone()).map_err(|e| JsError::new(&e))?;
+        let new = Race::new(Arc::clone(race.world.setup()), race.scenario.clone(), race.policy.clone())
+            .map_err(|e| JsError::new(&e))?;
         self.set_race(new);
         Ok(())
     }
@@ -212,7 +260,7 @@ impl Sandbox {
             if race.world.end.is_some() {
                 break;
             }
-            race.world.step();
+            race.step();
         }
         race.world.end.is_some()
     }

@@ -1,0 +1,164 @@
+//! The page's RL mode: the shipped policy loaded from bytes, what it chose at each step of the
+//! race, and the hooks the policy panel reads (chosen set, action probabilities, history).
+//!
+//! The probabilities shown are computed right after the world selected, on the same state, so
+//! the chosen set is their argmax; the world itself keeps only the chosen index.
+
+use std::sync::Arc;
+
+use serde_json::json;
+use wasm_bindgen::prelude::*;
+
+use super::Sandbox;
+use super::race::to_js;
+use crate::planner::WeightSet;
+use crate::rl::PolicySelector;
+use crate::sim::World;
+
+/// A step's entry in [`PolicyTrace::chosen`] when the ego did not plan in mode rl.
+pub const NOT_SELECTED: i32 = -1;
+
+/// What the policy chose over a race.
+#[derive(Clone, Debug, Default)]
+pub struct PolicyTrace {
+    /// Per step (index = step), the library index the ego's plan was made with, or
+    /// [`NOT_SELECTED`].
+    pub chosen: Vec<i32>,
+    /// The action probabilities of the current step (library order; empty outside mode rl).
+    pub probabilities: Vec<f32>,
+}
+
+impl PolicyTrace {
+    /// Records the current step of `world`, replacing what was recorded for it before (a live
+    /// switch re-selects within a step). `policy` is the one that selected, when in mode rl.
+    /// Nothing is recorded once the world has ended: no new selection was made.
+    pub fn record(&mut self, world: &World, policy: Option<&PolicySelector>) {
+        if world.end.is_some() {
+            return;
+        }
+        let (chosen, probabilities) = match (policy, world.selection) {
+            (Some(p), Some(index)) => (index as i32, p.probabilities(world)),
+            _ => (NOT_SELECTED, Vec::new()),
+        };
+        self.chosen.truncate(world.step);
+        // A step skipped by a caller that stepped the world directly reads as not selected.
+        self.chosen.resize(world.step, NOT_SELECTED);
+        self.chosen.push(chosen);
+        self.probabilities = probabilities;
+    }
+}
+
+#[wasm_bindgen]
+impl Sandbox {
+    /// Reads the policy checkpoint `bytes` (labelled `name` in errors) and makes it the policy
+    /// of mode rl; a race already in mode rl switches to it. On error (the message names the
+    /// file and the field at fault) there is no policy: mode rl is off and a race in it goes on
+    /// with NR's weights.
+    #[wasm_bindgen(js_name = loadPolicy)]
+    pub fn load_policy(&mut self, bytes: &[u8], name: &str) -> Result<(), JsError> {
+        match PolicySelector::from_bytes(bytes, name) {
+            Ok(policy) => {
+                let policy = Arc::new(policy);
+                self.policy = Some(Arc::clone(&policy));
+                if self.rl
+                    && let Some(race) = self.race_mut()
+                {
+                    race.set_policy(policy);
+                }
+                Ok(())
+            }
+            Err(e) => {
+                self.policy = None;
+                if self.rl {
+                    self.apply_weights(WeightSet::NR);
+                }
+                Err(JsError::new(&format!("{name}: {e}")))
+            }
+        }
+    }
+
+    /// `{name, library, active, selection, probabilities}`: the loaded policy's file name and
+    /// set names (`name` "" and `library` empty without one), whether the ego is in mode rl,
+    /// the library index of the current step's set (null outside mode rl) and the action
+    /// probabilities at this step (library order; empty outside mode rl).
+    #[wasm_bindgen(js_name = policyState)]
+    pub fn policy_state(&self) -> JsValue {
+        let policy = self.policy.as_deref();
+        let race = self.race().filter(|_| self.rl);
+        to_js(&json!({
+            "name": policy.map_or("", |p| crate::sim::WeightSelector::name(p)),
+            "library": policy.map_or(Vec::new(), |p| p.library().iter().map(|a| a.name.clone()).collect()),
+            "active": self.rl,
+            "selection": race.and_then(|r| r.world.selection),
+            "probabilities": race.map_or(&[][..], |r| &r.policy_trace.probabilities[..]),
+        }))
+    }
+
+    /// Per step of the race so far, the library index the ego planned with (−1 where it was
+    /// not in mode rl); empty without a race.
+    #[wasm_bindgen(js_name = policyHistory)]
+    pub fn policy_history(&self) -> Vec<i32> {
+        self.race().map_or(Vec::new(), |r| r.policy_trace.chosen.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::race::Race;
+    use super::*;
+    use crate::planner::PlannerConfig;
+    use crate::sim::{Mode, OpponentKind, Scenario, Setup};
+    use crate::track::shipped;
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    const SHIPPED: &[u8] = include_bytes!("../../www/policies/overtake-rl.safetensors");
+
+    fn oval() -> Arc<Setup> {
+        let track = shipped::shipped("oval").unwrap().unwrap();
+        Arc::new(Setup::new("oval", track, PlannerConfig::default()).unwrap())
+    }
+
+    fn assert_argmax(race: &Race) {
+        let p = &race.policy_trace.probabilities;
+        assert!((p.iter().sum::<f32>() - 1.0).abs() < 1e-5, "{p:?}");
+        let best = (0..p.len()).max_by(|&a, &b| p[a].total_cmp(&p[b]).then(b.cmp(&a))).unwrap();
+        assert_eq!(race.world.selection, Some(best));
+        assert_eq!(race.policy_trace.chosen.last().copied(), Some(best as i32));
+    }
+
+    #[wasm_bindgen_test]
+    fn a_race_records_the_policy_choice_of_every_step_and_leaves_rl_on_a_weight_change() {
+        let setup = oval();
+        let scenario = Scenario::paper("oval", OpponentKind::Reactive, Mode::Rl);
+        let err = Race::new(Arc::clone(&setup), scenario.clone(), None).err().unwrap();
+        assert!(err.contains("no policy"), "{err}");
+        let policy = Arc::new(PolicySelector::from_bytes(SHIPPED, "shipped").unwrap());
+        let mut race = Race::new(setup, scenario, Some(Arc::clone(&policy))).unwrap();
+        assert_argmax(&race);
+        for _ in 0..3 {
+            race.step();
+        }
+        assert_eq!(race.policy_trace.chosen.len(), 4);
+        assert_argmax(&race);
+        race.set_ego_weights(WeightSet::CD);
+        assert_eq!((race.scenario.mode, race.world.selection), (Mode::Cd, None));
+        assert_eq!(
+            race.policy_trace.chosen,
+            race.policy_trace.chosen[..3].iter().copied().chain([-1]).collect::<Vec<_>>()
+        );
+        assert!(race.policy_trace.probabilities.is_empty());
+        race.set_policy(policy);
+        assert_eq!(race.scenario.mode, Mode::Rl);
+        assert_eq!(race.policy_trace.chosen.len(), 4);
+        assert_argmax(&race);
+    }
+
+    #[wasm_bindgen_test]
+    fn bad_policy_bytes_are_errors_naming_the_problem() {
+        let err = PolicySelector::from_bytes(b"not a checkpoint", "bad").unwrap_err().to_string();
+        assert!(err.starts_with("corrupt checkpoint"), "{err}");
+        for bytes in [&b""[..], &SHIPPED[..SHIPPED.len() / 2], &SHIPPED[..100]] {
+            assert!(PolicySelector::from_bytes(bytes, "bad").is_err());
+        }
+    }
+}
