@@ -3,11 +3,14 @@
 import init, { Sandbox } from './pkg/overtake.js';
 import { setupMetricsPanel } from './metrics_panel.js';
 import { setupPlannerControls } from './planner_controls.js';
+import { SET_COLOURS, setupPolicyPanel } from './policy_panel.js';
 import { setupRaceControls } from './race_controls.js';
 
 const $ = (id) => document.getElementById(id);
 const errorBox = $('error');
 const trackSelect = $('track-select');
+/** The shipped policy of mode RL (the page's default mode). */
+const POLICY_PATH = 'www/policies/overtake-rl.safetensors';
 
 function showError(message) {
   errorBox.textContent = message;
@@ -23,6 +26,12 @@ async function fetchText(path) {
   const response = await fetch(path);
   if (!response.ok) throw new Error(`${path}: could not be loaded (HTTP ${response.status})`);
   return response.text();
+}
+
+async function fetchBytes(path) {
+  const response = await fetch(path);
+  if (!response.ok) throw new Error(`${path}: could not be loaded (HTTP ${response.status})`);
+  return new Uint8Array(await response.arrayBuffer());
 }
 
 async function start() {
@@ -117,8 +126,13 @@ async function start() {
 
   const controls = setupPlannerControls(sandbox, render, $);
   const updateMetrics = setupMetricsPanel($('metrics'));
+  const policyPanel = setupPolicyPanel($('policy'));
+  const rlOption = $('mode').querySelector('option[value="rl"]');
   const showStatus = () => {
     updateMetrics(sandbox.raceMetrics());
+    policyPanel.update(sandbox.policyState(), sandbox.policyHistory());
+    // In RL mode the sliders follow the set the policy chose for this step.
+    if ($('mode').value === 'rl') controls.showWeights();
     const [time, steps, , , v, count, feasible, fallback] = sandbox.carStatus();
     if (steps === undefined) return;
     $('status').textContent =
@@ -126,6 +140,39 @@ async function start() {
       (fallback ? ' · FALLBACK' : '');
   };
   race = setupRaceControls(sandbox, render, $, showStatus, { show: showError, clear: clearError });
+
+  // Makes checkpoint `bytes` the policy of mode RL. On failure the panel says why (the track
+  // banner is cleared by every track load, so the message lives in the panel), RL is disabled
+  // and a race in it goes on in NR; everything else keeps working.
+  const loadPolicyBytes = (bytes, name) => {
+    try {
+      sandbox.loadPolicy(bytes, name);
+    } catch (error) {
+      const message = error.message ?? String(error);
+      policyPanel.showError(`RL mode unavailable: ${message}`);
+      rlOption.disabled = true;
+      if ($('mode').value === 'rl') controls.setMode('nr');
+      showStatus();
+      return { ok: false, error: message };
+    }
+    policyPanel.clearError();
+    rlOption.disabled = false;
+    showStatus();
+    render();
+    return { ok: true, error: null };
+  };
+
+  // The shipped policy, before the first track, so the default race starts in RL mode.
+  let loaded = { ok: false };
+  try {
+    loaded = loadPolicyBytes(await fetchBytes(POLICY_PATH), POLICY_PATH);
+  } catch (error) {
+    policyPanel.showError(`RL mode unavailable: ${error.message ?? error}`);
+  }
+  if (loaded.ok) controls.setMode('rl');
+  // A mode change re-plans the step: the policy panel shows the new choice at once.
+  $('mode').addEventListener('change', showStatus);
+  $('weights').addEventListener('input', showStatus);
 
   const index = JSON.parse(await fetchText('tracks/index.json'));
   for (const entry of index.tracks) {
@@ -164,9 +211,27 @@ async function start() {
     chosenCandidate: () => sandbox.chosenCandidate(),
     candidateInfo: (i) => Array.from(sandbox.candidateInfo(i)),
     candidatePointPx: (i, k) => Array.from(sandbox.candidatePointPx(i, k)),
-    setMode: (name) => controls.setMode(name),
-    setWeights: (values) => controls.setWeights(values),
+    setMode: (name) => {
+      controls.setMode(name);
+      showStatus();
+    },
+    setWeights: (values) => {
+      controls.setWeights(values);
+      showStatus();
+    },
     weights: () => Array.from(sandbox.weights()),
+    // The RL policy: {name, library, active, selection, probabilities, history, colours,
+    // error} (history: the chosen library index per step, -1 outside RL mode).
+    policy: () => ({
+      ...sandbox.policyState(),
+      history: Array.from(sandbox.policyHistory()),
+      colours: SET_COLOURS,
+      error: $('policy-error').hidden ? null : $('policy-error').textContent,
+    }),
+    // Loads checkpoint bytes (an array of byte values) as the policy: {ok, error}.
+    loadPolicy: (bytes, name = 'policy.safetensors') => loadPolicyBytes(Uint8Array.from(bytes), name),
+    // The strip chart's plot area in device px: {x, y, width, height}.
+    policyPlotArea: () => policyPanel.plotArea(),
     // The race: {step, time_s, digest} (plus end), the metrics object, the scenario link.
     state: () => sandbox.raceState(),
     metrics: () => sandbox.raceMetrics(),
