@@ -48,9 +48,11 @@ export async function launch() {
   };
 }
 
-/** Opens `url`, waits for the app, and collects console errors and uncaught exceptions. */
-export async function openPage(context, url) {
+/** Opens `url`, waits for the app, and collects console errors and uncaught exceptions.
+ * `prepare(page)`, when given, runs before the page loads (e.g. to route a request). */
+export async function openPage(context, url, prepare = null) {
   const page = await context.newPage();
+  if (prepare) await prepare(page);
   const errors = [];
   page.on('console', (message) => {
     if (message.type() === 'error') errors.push(message.text());

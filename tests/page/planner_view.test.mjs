@@ -26,6 +26,8 @@ test('the race advances in real time', async () => {
 test('changing the mode or a slider re-plans the current step', async () => {
   const { page, errors } = await openPage(env.context, env.url);
   await page.evaluate(() => window.overtake.pause());
+  // From NR (the page starts in RL, whose choice may already be CD).
+  await page.selectOption('#mode', 'nr');
   const snapshot = async () =>
     page.evaluate(() => {
       const o = window.overtake;

@@ -74,8 +74,9 @@ test('the scenario controls rebuild the race with a new gap, kind and seed', asy
   assert.equal(s.step, 0);
   const m = await metrics(page);
   assert.ok(Math.abs(m.gap_m - 120) < 1e-9, `gap ${m.gap_m}`);
+  // The page's default mode is RL.
   assert.equal(await page.evaluate(() => window.overtake.link()),
-    'v1.t=yas_marina;seed=7;ego=0,0,-;mode=nr;opp=raceline,120,1.5,-;respawn=1;dist=-');
+    'v1.t=yas_marina;seed=7;ego=0,0,-;mode=rl;opp=raceline,120,1.5,-;respawn=1;dist=-');
   const after = await opponentPixels(page);
   assert.ok(colourDistance(after.samples[0], OPPONENT) < 30, `opponent pixel ${after.samples[0]}`);
   const moved = Math.hypot(after.css[0] - before.css[0], after.css[1] - before.css[1]);
@@ -121,7 +122,10 @@ test('a bad gap shows the error banner naming the field and keeps the race', asy
 
 test('runToEnd gives the native CLI digest and leaves the final state on screen', async () => {
   const { page, errors } = await openPage(env.context, env.url);
+  // NR here; rl_mode.test.mjs replays the default RL race.
+  await page.selectOption('#mode', 'nr');
   const link = await page.evaluate(() => window.overtake.link());
+  assert.match(link, /;mode=nr;/);
   const started = Date.now();
   const result = await page.evaluate(() => window.overtake.runToEnd());
   const seconds = (Date.now() - started) / 1000;

@@ -1,0 +1,170 @@
+// The page's default RL mode: the shipped policy picks the ego's weight set every step, the
+// panel shows the chosen set and the action probabilities, the strip chart grows with the race
+// and resets with it, a run to the end gives the native CLI digest, and a policy that cannot be
+// read is reported in the page while the race goes on in NR. Nothing here depends on what the
+// shipped policy chooses (it is retrained): only that its choice is the argmax.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { join } from 'node:path';
+import { BIN, ROOT, SCREENSHOTS, hex, openPage, useServerAndBrowser } from './harness.mjs';
+
+const POLICY_FILE = 'www/policies/overtake-rl.safetensors';
+
+const env = useServerAndBrowser();
+
+const policy = (page) => page.evaluate(() => window.overtake.policy());
+
+/** Checks the probabilities and that the panel shows their argmax as the chosen set. */
+async function assertShownChoice(page) {
+  const p = await policy(page);
+  assert.equal(p.active, true);
+  assert.equal(p.probabilities.length, p.library.length);
+  assert.equal(p.library.length, 3, `library ${p.library}`);
+  const sum = p.probabilities.reduce((a, b) => a + b, 0);
+  assert.ok(Math.abs(sum - 1) <= 1e-5, `probabilities ${p.probabilities} sum to ${sum}`);
+  assert.ok(p.probabilities.every((x) => x >= 0 && x <= 1));
+  const argmax = p.probabilities.indexOf(Math.max(...p.probabilities));
+  assert.equal(p.selection, argmax, `selection ${p.selection}, probabilities ${p.probabilities}`);
+  assert.equal(await page.textContent('#policy-chosen'), p.library[argmax]);
+  const values = await page.$$eval('.policy-bar-value', (els) => els.map((e) => e.textContent));
+  assert.deepEqual(values, p.probabilities.map((x) => `${(100 * x).toFixed(1)} %`));
+  assert.equal(p.history.at(-1), p.selection, 'the last history entry is the current choice');
+  return p;
+}
+
+/** Pixels of the plot area in each set's colour, per set. */
+async function plotPixelsBySet(page) {
+  return page.evaluate((colours) => {
+    const canvas = document.getElementById('policy-plot');
+    const area = window.overtake.policyPlotArea();
+    const data = canvas.getContext('2d').getImageData(area.x, area.y, area.width, area.height).data;
+    const counts = colours.map(() => 0);
+    for (let i = 0; i < data.length; i += 4) {
+      if (data[i + 3] < 250) continue;
+      colours.forEach((c, k) => {
+        if (Math.hypot(data[i] - c[0], data[i + 1] - c[1], data[i + 2] - c[2]) < 20) counts[k] += 1;
+      });
+    }
+    return counts;
+  }, (await policy(page)).colours.map(hex));
+}
+
+test('the page opens in RL mode and shows the chosen set, the probabilities and a growing plot', async () => {
+  const { page, errors } = await openPage(env.context, env.url);
+  await page.evaluate(() => window.overtake.pause());
+  assert.equal(await page.inputValue('#mode'), 'rl');
+  assert.match(await page.evaluate(() => window.overtake.link()), /;mode=rl;/);
+  assert.equal(await page.isHidden('#policy-error'), true);
+  assert.equal((await policy(page)).name, 'www/policies/overtake-rl.safetensors');
+  await page.evaluate(() => window.overtake.reset());
+  let p = await assertShownChoice(page);
+  assert.equal(p.history.length, 1);
+  // The sliders show the weights of the chosen set.
+  assert.equal((await page.evaluate(() => window.overtake.weights())).length, 5);
+  for (let k = 0; k < 40; k += 1) await page.evaluate(() => window.overtake.stepOnce());
+  p = await assertShownChoice(page);
+  assert.equal(p.history.length, 41);
+  assert.ok(p.history.every((i) => i >= 0 && i < 3));
+  const counts = await plotPixelsBySet(page);
+  const total = counts.reduce((a, b) => a + b, 0);
+  assert.ok(total > 100, `plot pixels per set ${counts}`);
+  // Every set chosen somewhere in the history has pixels in its colour.
+  for (const set of new Set(p.history)) assert.ok(counts[set] > 0, `set ${set} not drawn: ${counts}`);
+  await page.screenshot({ path: join(SCREENSHOTS, 'rl-mode.png') });
+  // The plot resets with the race.
+  await page.evaluate(() => window.overtake.reset());
+  assert.equal((await policy(page)).history.length, 1);
+  const afterReset = (await plotPixelsBySet(page)).reduce((a, b) => a + b, 0);
+  assert.ok(afterReset < total / 4, `after the reset ${afterReset} plot pixels, before ${total}`);
+  // Leaving RL and coming back re-plans the current step; the panel follows.
+  await page.selectOption('#mode', 'nr');
+  p = await policy(page);
+  assert.deepEqual([p.active, p.selection, p.probabilities], [false, null, []]);
+  assert.match(await page.textContent('#policy-chosen'), /^off/);
+  assert.deepEqual(p.history, [-1]);
+  await page.selectOption('#mode', 'rl');
+  await assertShownChoice(page);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('an RL run to the end gives the native CLI digest with the shipped policy', async () => {
+  const { page, errors } = await openPage(env.context, env.url);
+  const link = await page.evaluate(() => window.overtake.link());
+  assert.match(link, /;mode=rl;/);
+  const result = await page.evaluate(() => window.overtake.runToEnd());
+  const cli = JSON.parse(execFileSync(BIN, ['run', '--link', link, '--policy', POLICY_FILE, '--json'],
+    { cwd: ROOT, encoding: 'utf8' }));
+  assert.equal(cli.link, link);
+  assert.equal(result.digest, cli.digest, 'page and CLI digests differ');
+  assert.equal(result.step, cli.steps);
+  assert.equal(result.end, cli.end);
+  assert.equal(result.collision, cli.collision);
+  assert.equal(result.overtakes, cli.overtakes);
+  // One choice per step taken (the end makes none); the last one stays on show.
+  const p = await assertShownChoice(page);
+  assert.equal(p.history.length, result.step);
+  await page.screenshot({ path: join(SCREENSHOTS, 'rl-mode-end.png') });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a corrupt shipped policy is reported in the page and the race runs in NR', async () => {
+  const corrupt = (page) => page.route('**/policies/overtake-rl.safetensors', (route) =>
+    route.fulfill({ status: 200, contentType: 'application/octet-stream', body: Buffer.from('not a checkpoint') }));
+  const { page, errors } = await openPage(env.context, env.url, corrupt);
+  await page.waitForSelector('#policy-error:not([hidden])');
+  const text = await page.textContent('#policy-error');
+  assert.match(text, /^RL mode unavailable: www\/policies\/overtake-rl\.safetensors: corrupt checkpoint/);
+  assert.equal(await page.inputValue('#mode'), 'nr');
+  assert.equal(await page.$eval('#mode option[value="rl"]', (o) => o.disabled), true);
+  assert.match(await page.evaluate(() => window.overtake.link()), /;mode=nr;/);
+  const p = await policy(page);
+  assert.deepEqual([p.active, p.library, p.error], [false, [], text]);
+  const before = await page.evaluate(() => window.overtake.state());
+  await page.waitForTimeout(1000);
+  const after = await page.evaluate(() => window.overtake.state());
+  assert.ok(after.step > before.step, `the race runs: ${before.step} -> ${after.step}`);
+  await page.screenshot({ path: join(SCREENSHOTS, 'rl-mode-corrupt-policy.png') });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('loading bad policy bytes while racing in RL falls back to NR and keeps the race', async () => {
+  const { page, errors } = await openPage(env.context, env.url);
+  await page.evaluate(() => {
+    window.overtake.pause();
+    window.overtake.stepOnce();
+    window.overtake.stepOnce();
+  });
+  const before = await page.evaluate(() => window.overtake.state());
+  const result = await page.evaluate(() => window.overtake.loadPolicy([1, 2, 3, 4], 'broken.safetensors'));
+  assert.equal(result.ok, false);
+  assert.match(result.error, /^broken\.safetensors: corrupt checkpoint/);
+  assert.equal(await page.textContent('#policy-error'), `RL mode unavailable: ${result.error}`);
+  assert.equal(await page.inputValue('#mode'), 'nr');
+  assert.deepEqual(await page.evaluate(() => window.overtake.weights()), [50, 10, 500, 1e5, 1e8]);
+  const after = await page.evaluate(() => window.overtake.state());
+  assert.equal(after.step, before.step, 'the same race goes on');
+  await page.evaluate(() => window.overtake.stepOnce());
+  assert.equal((await page.evaluate(() => window.overtake.state())).step, before.step + 1);
+  const message = await page.evaluate(() => {
+    try {
+      window.overtake.setMode('rl');
+      return 'accepted';
+    } catch (error) {
+      return error.message;
+    }
+  });
+  assert.match(message, /no policy is loaded/);
+  // The shipped file loads again: RL is back.
+  const bytes = await page.evaluate(async () =>
+    Array.from(new Uint8Array(await (await fetch('www/policies/overtake-rl.safetensors')).arrayBuffer())));
+  assert.equal((await page.evaluate((b) => window.overtake.loadPolicy(b, 'again.safetensors'), bytes)).ok, true);
+  assert.equal(await page.isHidden('#policy-error'), true);
+  await page.evaluate(() => window.overtake.setMode('rl'));
+  await assertShownChoice(page);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
