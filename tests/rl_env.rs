@@ -131,7 +131,7 @@ fn outside_the_zone_only_lateral_progress_and_velocity_count() {
     assert!((terms.lateral - -config.lateral * (2.0f64 / 5.0).powi(2)).abs() < 1e-12, "{terms:?}");
     assert_eq!(terms.progress, 0.0);
     assert_eq!(terms.fallback, -config.fallback);
-    assert_eq!(terms.outcome, -config.outcome);
+    assert_eq!(terms.outcome, -config.failure);
     let sum = terms.progress + terms.velocity + terms.lateral + terms.fallback + terms.outcome;
     assert!((terms.total() - sum).abs() < 1e-12);
     let success = reward(&config, &before, &world, false, Outcome::Success);

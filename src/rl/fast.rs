@@ -57,7 +57,9 @@ impl Dense {
 fn activate(y: &mut [f32], act: Option<Activation>) {
     match act {
         Some(Activation::Relu) => y.iter_mut().for_each(|v| *v = v.max(0.0)),
-        Some(Activation::Tanh) => y.iter_mut().for_each(|v| *v = v.tanh()),
+        // libm, not std: std's tanh and exp call the platform's maths library natively but a
+        // Rust port in wasm, and a choice near a tie must be the same on the page and natively.
+        Some(Activation::Tanh) => y.iter_mut().for_each(|v| *v = libm::tanhf(*v)),
         None => {}
     }
 }
@@ -174,7 +176,7 @@ impl FastNet {
 /// A numerically safe softmax (max subtracted first).
 pub(crate) fn softmax(logits: &[f32]) -> Vec<f32> {
     let max = logits.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-    let e: Vec<f32> = logits.iter().map(|l| (l - max).exp()).collect();
+    let e: Vec<f32> = logits.iter().map(|l| libm::expf(l - max)).collect();
     let sum: f32 = e.iter().sum();
     e.into_iter().map(|v| v / sum).collect()
 }

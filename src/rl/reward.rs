@@ -12,8 +12,8 @@
 //! - closeness `−w_col · D_lat`, inside the zone: D_lat = 1 − |Δn| / 3.5 m (0 beyond) while the
 //!   cars overlap longitudinally within 8 m, the paper's lateral-distance collision penalty.
 //!
-//! Sparse, at the episode's end: `+C` on success (the ego 15 m ahead of the opponent: the
-//! overtake done with a gap), `−C` on failure (a collision or the ego off the track). A step on
+//! Sparse: `+C` on success (the ego 15 m ahead of the opponent: the overtake done with a gap),
+//! `−F` on failure (a collision or the ego off the track, which ends the episode). A step on
 //! which the planner had no valid trajectory costs `fallback` but does not end the episode:
 //! the planner's least-violating fallback keeps the car on its way, and ending the episode
 //! would punish the agent for sampling gaps that no weight set avoids.
@@ -36,8 +36,11 @@ pub struct RewardConfig {
     pub gap: f64,
     /// Closeness (collision) weight w_col.
     pub closeness: f64,
-    /// Sparse outcome reward C.
+    /// Sparse reward C of a success.
     pub outcome: f64,
+    /// Sparse penalty of a failure (collision, off track); larger than C, since the paper's aim
+    /// is no collision at all.
+    pub failure: f64,
     /// Cost of a step without a valid trajectory.
     pub fallback: f64,
 }
@@ -52,8 +55,9 @@ impl Default for RewardConfig {
             velocity: 0.02,
             lateral: 0.005,
             gap: 0.1,
-            closeness: 0.1,
+            closeness: 0.3,
             outcome: 1.0,
+            failure: 5.0,
             fallback: 0.1,
         }
     }
@@ -160,7 +164,7 @@ pub fn reward(
         outcome: match outcome {
             Outcome::Running => 0.0,
             Outcome::Success => config.outcome,
-            Outcome::Failure => -config.outcome,
+            Outcome::Failure => -config.failure,
         },
         ..RewardTerms::default()
     };

@@ -17,8 +17,8 @@ const SPEC: Spec =
 
 /// The project's own tracks, unseen by evaluation on the real circuits.
 pub const TRAINING_TRACKS: &str = "training_park,oval,banked_oval";
-/// Default environment steps: about 25 minutes on this repository's 2-core machine.
-const DEFAULT_STEPS: u64 = 400_000;
+/// Default environment steps: the shipped policy's run, 16.5 minutes on a 2-core machine.
+const DEFAULT_STEPS: u64 = 300_000;
 /// Most environment steps accepted.
 const MAX_STEPS: u64 = 1_000_000_000;
 
