@@ -177,7 +177,7 @@ fn a_driven_world_given_nr_each_step_drives_as_the_nr_mode() {
     let mut driven = World::driven(Arc::clone(&setup), &sc).unwrap();
     for _ in 0..30 {
         plain.step();
-        driven.plan_ego(WeightSet::NR);
+        driven.set_ego_weights(WeightSet::NR);
         driven.step();
     }
     for (a, b) in plain.cars.iter().zip(&driven.cars) {

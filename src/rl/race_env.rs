@@ -165,7 +165,7 @@ impl Env for RaceEnv {
     fn step(&mut self, action: usize) -> Transition {
         let weights = self.config.library[action.min(self.config.library.len() - 1)].weights;
         let mut world = self.world.take().expect("reset before step");
-        world.plan_ego(weights);
+        world.set_ego_weights(weights);
         let fallback = world.ego().plan.as_ref().is_some_and(|p| p.fallback.is_some());
         let events_before = world.events.len();
         world.step();

@@ -149,7 +149,7 @@ impl World {
     }
 
     /// As [`World::new`], but the caller gives the ego's weights before every step with
-    /// [`World::plan_ego`] (an RL environment's action); a step without it keeps the last ones.
+    /// [`World::set_ego_weights`] (an RL environment's action); a step without it keeps the last ones.
     /// The opponents are planned; the ego is not yet.
     pub fn driven(setup: Arc<Setup>, scenario: &Scenario) -> Result<World, String> {
         World::build(setup, scenario, None, true)
@@ -245,7 +245,8 @@ impl World {
         self.distance_m
     }
 
-    /// Uses `weights` for the ego from now on and plans its current step again.
+    /// Uses `weights` for the ego from now on and plans its current step again (in a
+    /// [`World::driven`] world: the caller's action for the coming step).
     pub fn set_ego_weights(&mut self, weights: WeightSet) {
         self.cars[0].weights = weights;
         let predictions = self.predictions_for(0);
@@ -267,11 +268,6 @@ impl World {
             }
             None => self.selection = None,
         }
-    }
-
-    /// Plans the ego's current step with `weights` (a [`World::driven`] world's action).
-    pub fn plan_ego(&mut self, weights: WeightSet) {
-        self.set_ego_weights(weights);
     }
 
     /// Advances 0.35 s (nothing once the scenario is over).
