@@ -1,6 +1,6 @@
 //! The racing agent end to end: a checkpoint as the World's weight selector (greedy over its
 //! library, errors that name the field), a short training run on the shipped training tracks that
-//! repeats exactly whatever the thread count; natively and in Node.
+//! lowers its loss and repeats exactly whatever the thread count; natively and in Node.
 
 use std::sync::Arc;
 
@@ -78,7 +78,7 @@ fn a_checkpoint_that_does_not_fit_is_refused_by_name() {
 }
 
 #[wasm_bindgen_test(unsupported = test)]
-fn a_short_training_run_is_deterministic_whatever_the_thread_count() {
+fn a_short_training_run_lowers_its_loss_and_repeats_whatever_the_thread_count() {
     let setups = [setup("oval"), setup("training_park")];
     let mut training = RaceTraining::new(3, 256);
     training.envs = 2;
@@ -90,6 +90,15 @@ fn a_short_training_run_is_deterministic_whatever_the_thread_count() {
     assert_eq!(a.env_steps, 256);
     assert_eq!(logs.len(), 2);
     assert!(logs.iter().all(|l| l.entropy > 0.0 && l.entropy <= 3f32.ln() + 1e-5), "{logs:?}");
+    // Four epochs over each rollout: the last one's loss is clearly below the first one's.
+    for l in &logs {
+        let (first, last) = (l.loss_first_epoch, l.loss_last_epoch);
+        #[cfg(target_arch = "wasm32")]
+        wasm_bindgen_test::console_log!("update {}: loss {first} -> {last}", l.update);
+        #[cfg(not(target_arch = "wasm32"))]
+        println!("update {}: loss {first} -> {last}", l.update);
+        assert!(last < first - 0.05 * first.abs().max(0.1), "update {}: loss {first} -> {last}", l.update);
+    }
     training.ppo.threads = 2;
     let mut again = Vec::new();
     let b = training::train(&setups, &training, |log| again.push(log.clone())).unwrap();

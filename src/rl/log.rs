@@ -34,6 +34,11 @@ pub struct UpdateLog {
     pub policy_loss: f32,
     /// Mean value loss over the minibatches.
     pub value_loss: f32,
+    /// Mean total PPO loss (surrogate + vf_coef·value − ent_coef·entropy) over the minibatches
+    /// of the update's first epoch.
+    pub loss_first_epoch: f32,
+    /// The same over its last epoch: below `loss_first_epoch` when the update fits its batch.
+    pub loss_last_epoch: f32,
     /// Adam learning rate used in this update.
     pub learning_rate: f64,
     /// Wall-clock seconds since training started (the only field that differs between runs).

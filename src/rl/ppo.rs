@@ -232,10 +232,15 @@ impl<E: Env> Trainer<E> {
         let mb = c.minibatch_size.min(batch);
         let mut stats = [0.0f64; 5];
         let mut n_mb = 0usize;
+        // Mean total loss of each epoch's minibatches: the first epoch sees the rollout's
+        // policy, the last one the policy after fitting it, so the fall between them shows
+        // that the update learns from its batch.
+        let mut epoch_loss = Vec::with_capacity(c.epochs);
         let mut order: Vec<usize> = (0..batch).collect();
         let obs_flat: Vec<f32> = segments.iter().flat_map(|s| s.obs.iter().copied()).collect();
         for _ in 0..c.epochs {
             shuffle(&mut order, &mut self.rng);
+            let (mut epoch_sum, mut epoch_mb) = (0.0f64, 0usize);
             for idx in order.chunks(mb) {
                 let k = idx.len();
                 let mut o = Vec::with_capacity(k * obs_len);
@@ -263,6 +268,8 @@ impl<E: Env> Trainer<E> {
                     c.vf_coef,
                     c.ent_coef,
                 )?;
+                epoch_sum += f64::from(parts.total.to_scalar::<f32>()?);
+                epoch_mb += 1;
                 let mut grads = parts.total.backward()?;
                 clip_grad_norm(&mut grads, &self.policy.vars(), c.max_grad_norm)?;
                 self.optimizer.step(&grads)?;
@@ -277,6 +284,7 @@ impl<E: Env> Trainer<E> {
                 }
                 n_mb += 1;
             }
+            epoch_loss.push((epoch_sum / epoch_mb.max(1) as f64) as f32);
         }
         self.policy.refresh()?;
 
@@ -306,6 +314,8 @@ impl<E: Env> Trainer<E> {
             entropy: m(2),
             approx_kl: m(3),
             clip_fraction: m(4),
+            loss_first_epoch: epoch_loss.first().copied().unwrap_or(0.0),
+            loss_last_epoch: epoch_loss.last().copied().unwrap_or(0.0),
             learning_rate: lr,
             wall_s: now_s() - self.start_s,
         })
