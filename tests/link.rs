@@ -434,3 +434,16 @@ fn json_round_trips_exactly() {
         assert_same(&back, &scenario);
     }
 }
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_page_address_carries_its_scenario_link_before_the_view_options() {
+    let page = format!("http://127.0.0.1:8000/#{PAPER_V1}&follow=0&infeasible=1&at=120");
+    assert_eq!(link::scenario_part(&page), PAPER_V1);
+    assert_eq!(link::scenario_part(&format!("#{PAPER_V1}&at=3")), PAPER_V1);
+    assert_eq!(link::scenario_part(PAPER_V1), PAPER_V1);
+    assert_eq!(link::scenario_part("#"), "");
+    assert_same(&link::decode(link::scenario_part(&page)).unwrap(), &link::decode(PAPER_V1).unwrap());
+    // The options are not part of a link: decoding the whole hash is refused at the `&`.
+    let err = link::decode(&format!("{PAPER_V1}&at=3")).unwrap_err();
+    assert!(err.to_string().contains('&'), "{err}");
+}

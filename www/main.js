@@ -5,6 +5,7 @@ import { setupMetricsPanel } from './metrics_panel.js';
 import { setupPlannerControls } from './planner_controls.js';
 import { SET_COLOURS, setupPolicyPanel } from './policy_panel.js';
 import { setupRaceControls } from './race_controls.js';
+import { setupShare } from './share.js';
 
 const $ = (id) => document.getElementById(id);
 const errorBox = $('error');
@@ -40,6 +41,8 @@ async function start() {
   let currentFile = null;
   // Set once the race controls exist (the first track loads after them).
   let race = null;
+  // Set once the track index is read (sharing keeps the address in step with the race).
+  let share = null;
 
   let fraction = 0;
   const render = (f = fraction) => {
@@ -138,6 +141,7 @@ async function start() {
     $('status').textContent =
       `t ${time.toFixed(2)} s · ${(v * 3.6).toFixed(0)} km/h · ${feasible}/${count} feasible` +
       (fallback ? ' · FALLBACK' : '');
+    share?.note();
   };
   race = setupRaceControls(sandbox, render, $, showStatus, { show: showError, clear: clearError });
 
@@ -183,6 +187,47 @@ async function start() {
   }
   trackSelect.disabled = false;
   await selectTrack(index.tracks[0].file);
+
+  const showInfeasible = $('show-infeasible');
+  const follow = $('follow');
+  const setToggle = (box, on, apply) => {
+    box.checked = on;
+    apply(on);
+  };
+  share = setupShare({
+    sandbox,
+    $,
+    Sandbox,
+    tracks: index.tracks,
+    selectTrack,
+    controls,
+    race,
+    banner: { show: showError, clear: clearError },
+    policyId: () => (sandbox.policyState()?.name === POLICY_PATH ? 'shipped' : 'local'),
+    view: {
+      follow: () => follow.checked,
+      infeasible: () => showInfeasible.checked,
+      raceline: () => showRaceline.checked,
+      set: (options) => {
+        if (options.follow !== undefined) setToggle(follow, options.follow, (on) => sandbox.setFollow(on));
+        if (options.infeasible !== undefined) {
+          setToggle(showInfeasible, options.infeasible, (on) => sandbox.setShowInfeasible(on));
+        }
+        if (options.raceline !== undefined) setShowRaceline(options.raceline);
+        render();
+      },
+    },
+  });
+  for (const box of [showInfeasible, follow, showRaceline]) box.addEventListener('change', () => share.note());
+  // A shared link: its race replaces the default one; a bad link says why and the default runs.
+  if (location.hash.length > 1) {
+    try {
+      await share.open(location.hash);
+    } catch (error) {
+      showError(`Link not opened: ${error.message ?? error}`);
+    }
+  }
+  share.note();
 
   // Test hooks (used by tests/page): read-only views plus the same actions the controls take.
   window.overtake = {
@@ -243,6 +288,11 @@ async function start() {
     runToEnd: () => race.runToEnd(),
     reset: () => race.reset(),
     setSpeed: (value) => race.setSpeed(value),
+    // Sharing: opens a page link (address, hash or bare v1. link) as the page does on load,
+    // resolving to the state (rejects naming the field); the address that replays this race
+    // (with `at`, the current step).
+    openLink: (text) => share.open(text),
+    pageLink: (withStep = true) => share.address(withStep ? sandbox.raceState()?.step ?? null : null),
     // CSS-pixel centres [x0, y0, ...] of the opponents as last drawn.
     opponentProbe: () => Array.from(sandbox.opponentProbe()),
     // CSS-pixel [x, y, r, ...] of the collision markers as last drawn.

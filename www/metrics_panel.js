@@ -9,6 +9,7 @@ const ROWS = [
   ['fallback', 'Fallback steps'],
   ['offTrack', 'Off-track steps'],
   ['end', 'End'],
+  ['digest', 'Digest'],
 ];
 
 const seconds = (t) => `${t.toFixed(2)} s`;
@@ -24,6 +25,8 @@ function rowTexts(m) {
     collision: m.collision ? `yes, at ${seconds(m.collision_time_s)}` : 'no',
     fallback: String(m.fallback_steps),
     offTrack: String(m.off_track_steps),
+    // World::digest: equal to `overtake run --link <this page's link> --json`'s digest.
+    digest: m.digest,
     end:
       m.end === null
         ? 'running'

@@ -46,6 +46,12 @@ export function setupPlannerControls(sandbox, render, $) {
     showWeights();
     render();
   };
+  /** Shows mode `name` as selected without touching the race (it is already in that mode). */
+  const showMode = (name) => {
+    mode.value = name;
+    showWeights();
+    render();
+  };
   const setWeights = (values) => {
     sandbox.setWeights(Float64Array.from(values));
     mode.value = 'custom';
@@ -93,5 +99,5 @@ export function setupPlannerControls(sandbox, render, $) {
   canvas.addEventListener('pointerleave', () => {
     tooltip.hidden = true;
   });
-  return { setMode, setWeights, showWeights, describe };
+  return { setMode, showMode, setWeights, showWeights, describe };
 }

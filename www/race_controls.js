@@ -128,6 +128,27 @@ export function setupRaceControls(sandbox, render, $, onStep, banner) {
     return running;
   };
 
+  /** Steps the race, paused, until step `target` (or its end) in chunks that keep the page
+   * drawing; resolves to the race state there. */
+  const runTo = async (target) => {
+    setPlaying(false);
+    const mine = generation;
+    busy = true;
+    try {
+      while (!over() && sandbox.raceState().step < target) {
+        const start = performance.now();
+        while (sandbox.raceState().step < target && !sandbox.stepRace(1) && performance.now() - start < CHUNK_MS);
+        onStep();
+        render(0);
+        await new Promise((resolve) => setTimeout(resolve, 0));
+        if (generation !== mine) throw new Error('run interrupted: the race was rebuilt');
+      }
+    } finally {
+      busy = false;
+    }
+    return sandbox.raceState();
+  };
+
   form.addEventListener('submit', (event) => {
     event.preventDefault();
     try {
@@ -198,6 +219,7 @@ export function setupRaceControls(sandbox, render, $, onStep, banner) {
       rebuilt();
     },
     setScenario,
+    runTo,
     runToEnd,
     busy: () => busy,
   };

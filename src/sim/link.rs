@@ -134,6 +134,15 @@ pub fn encode(scenario: &Scenario) -> String {
     v1::encode(scenario)
 }
 
+/// The scenario link inside a page address or URL hash: what follows the first `#` (all of
+/// `text` when it has none), up to the first `&`, where the page's own options begin
+/// (`…;dist=-&follow=1&at=120`). `&` is not a link character, so the cut is unambiguous, and a
+/// page address pasted whole replays like its bare link.
+pub fn scenario_part(text: &str) -> &str {
+    let fragment = text.split_once('#').map_or(text, |(_, after)| after);
+    fragment.split_once('&').map_or(fragment, |(link, _)| link)
+}
+
 /// The scenario a link of any supported version describes, checked with [`Scenario::validate`].
 /// A leading `#` is ignored. Never panics, whatever the input.
 pub fn decode(text: &str) -> Result<Scenario, LinkError> {

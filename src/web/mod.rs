@@ -12,6 +12,7 @@ mod race;
 mod render;
 mod render_plan;
 mod render_race;
+mod share;
 
 use std::cell::Cell;
 use std::sync::Arc;

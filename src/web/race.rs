@@ -182,7 +182,7 @@ impl Sandbox {
     /// The ego's metrics so far: `time_s`, `step`, `gap_m` (s_opp − s_ego to the nearest
     /// opponent, m, null with none), `opponents`, `overtakes`, `overtake_times_s`, `collision`,
     /// `collision_time_s`, `fallback_steps`, `off_track_steps`, `lap_time_s`, `min_gap_m`
-    /// (null with no opponent yet), `end`; null without a race.
+    /// (null with no opponent yet), `end`, `digest` (of the run so far); null without a race.
     #[wasm_bindgen(js_name = raceMetrics)]
     pub fn race_metrics(&self) -> JsValue {
         let Some(race) = self.race() else { return JsValue::NULL };
@@ -201,6 +201,7 @@ impl Sandbox {
             "lap_time_s": m.lap_time_s,
             "min_gap_m": m.min_gap_m.is_finite().then_some(m.min_gap_m),
             "end": w.end.map(|e| e.name()),
+            "digest": w.digest(),
         }))
     }
 
@@ -298,7 +299,7 @@ impl Sandbox {
 }
 
 impl Sandbox {
-    fn race_or_error(&self) -> Result<&Race, JsError> {
+    pub(super) fn race_or_error(&self) -> Result<&Race, JsError> {
         self.race().ok_or_else(|| {
             let why = self.raceline_problem();
             JsError::new(&if why.is_empty() {
@@ -309,7 +310,7 @@ impl Sandbox {
         })
     }
 
-    fn set_race(&mut self, race: Race) {
+    pub(super) fn set_race(&mut self, race: Race) {
         if let Some(loaded) = self.loaded.as_mut() {
             loaded.race = Some(race);
         }

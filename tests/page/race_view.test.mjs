@@ -30,6 +30,8 @@ async function opponentPixels(page) {
 test('opponents are drawn in their own colour, ahead of the ego', async () => {
   const { page, errors } = await openPage(env.context, env.url);
   await page.evaluate(() => window.overtake.pause());
+  // The race plays from the first frame; on a busy machine a step may pass before the pause.
+  await page.evaluate(() => window.overtake.reset());
   const { css, samples } = await opponentPixels(page);
   assert.equal(css.length, 2, 'one opponent at the start');
   assert.ok(colourDistance(samples[0], OPPONENT) < 30, `opponent pixel ${samples[0]}`);

@@ -105,7 +105,9 @@ fn scenario(parsed: &Parsed) -> Result<Scenario, Failure> {
         return Err(Failure::usage(format!("run: --{flag} cannot change a --link or --scenario")));
     }
     if let Some(text) = parsed.value("link") {
-        return link::decode(text).map_err(|e| Failure::usage(format!("run: --link: {e}")));
+        // A page address or hash works too: its view options after `&` do not change the run.
+        return link::decode(link::scenario_part(text))
+            .map_err(|e| Failure::usage(format!("run: --link: {e}")));
     }
     if let Some(path) = parsed.value("scenario") {
         let text = std::fs::read_to_string(path)
