@@ -132,7 +132,7 @@ async function start() {
   const policyPanel = setupPolicyPanel($('policy'));
   const rlOption = $('mode').querySelector('option[value="rl"]');
   const showStatus = () => {
-    updateMetrics(sandbox.raceMetrics());
+    updateMetrics(sandbox.raceMetrics(), sandbox.compareMetrics());
     policyPanel.update(sandbox.policyState(), sandbox.policyHistory());
     // In RL mode the sliders follow the set the policy chose for this step.
     if ($('mode').value === 'rl') controls.showWeights();
@@ -174,6 +174,23 @@ async function start() {
     policyPanel.showError(`RL mode unavailable: ${error.message ?? error}`);
   }
   if (loaded.ok) controls.setMode('rl');
+  // Compare: a ghost ego in another mode on the same scenario, from the start to this step.
+  const compareSelect = $('compare');
+  const setCompare = (name) => {
+    try {
+      sandbox.setCompare(name);
+    } catch (error) {
+      compareSelect.value = '';
+      sandbox.setCompare('');
+      showError(error.message ?? String(error));
+      return false;
+    }
+    compareSelect.value = name;
+    showStatus();
+    render();
+    return true;
+  };
+  compareSelect.addEventListener('change', () => setCompare(compareSelect.value));
   // A mode change re-plans the step: the policy panel shows the new choice at once.
   $('mode').addEventListener('change', showStatus);
   $('weights').addEventListener('input', showStatus);
@@ -293,6 +310,11 @@ async function start() {
     // (with `at`, the current step).
     openLink: (text) => share.open(text),
     pageLink: (withStep = true) => share.address(withStep ? sandbox.raceState()?.step ?? null : null),
+    // Compare: turns the ghost on in mode `name` ('' off): whether it could; its metrics.
+    setCompare,
+    compareMetrics: () => sandbox.compareMetrics(),
+    // CSS-pixel centre [x, y] of the ghost ego as last drawn ([] when off).
+    ghostProbe: () => Array.from(sandbox.ghostProbe()),
     // CSS-pixel centres [x0, y0, ...] of the opponents as last drawn.
     opponentProbe: () => Array.from(sandbox.opponentProbe()),
     // CSS-pixel [x, y, r, ...] of the collision markers as last drawn.

@@ -36,25 +36,43 @@ function rowTexts(m) {
   };
 }
 
-/** Builds the panel inside `box`; returns `update(metrics)` (null metrics: no race). */
+/** Builds the panel inside `box`; returns `update(metrics, ghost)` (null metrics: no race; a
+ * `ghost`, the comparison ego's metrics with its `mode`, adds a column beside the race's). */
 export function setupMetricsPanel(box) {
   const list = document.createElement('dl');
+  const head = [document.createElement('dt'), document.createElement('dd'), document.createElement('dd')];
+  head.forEach((cell) => cell.classList.add('metrics-head', 'ghost-only'));
+  head[1].textContent = 'This race';
+  list.append(...head);
   const cells = {};
+  const ghostCells = {};
   for (const [key, label] of ROWS) {
     const dt = document.createElement('dt');
     dt.textContent = label;
     const dd = document.createElement('dd');
     dd.dataset.metric = key;
+    const ghost = document.createElement('dd');
+    ghost.dataset.ghostMetric = key;
+    ghost.classList.add('ghost-only');
     cells[key] = dd;
-    list.append(dt, dd);
+    ghostCells[key] = ghost;
+    list.append(dt, dd, ghost);
   }
   box.append(list);
-  return (metrics) => {
-    box.hidden = !metrics;
-    if (!metrics) return;
+  const fill = (target, metrics) => {
     const texts = rowTexts(metrics);
     for (const [key] of ROWS) {
-      if (cells[key].textContent !== texts[key]) cells[key].textContent = texts[key];
+      if (target[key].textContent !== texts[key]) target[key].textContent = texts[key];
+    }
+  };
+  return (metrics, ghost = null) => {
+    box.hidden = !metrics;
+    if (!metrics) return;
+    fill(cells, metrics);
+    list.classList.toggle('comparing', Boolean(ghost));
+    if (ghost) {
+      head[2].textContent = `Ghost · ${ghost.mode.toUpperCase()}`;
+      fill(ghostCells, ghost);
     }
   };
 }

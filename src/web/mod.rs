@@ -6,10 +6,12 @@
 //! field); a failed load leaves the current track untouched.
 
 mod bench;
+mod compare;
 mod driving;
 mod policy;
 mod race;
 mod render;
+mod render_ghost;
 mod render_plan;
 mod render_race;
 mod share;
@@ -79,6 +81,8 @@ pub struct Sandbox {
     policy: Option<Arc<PolicySelector>>,
     /// The ego is in mode rl (kept across track changes; needs `policy`).
     rl: bool,
+    /// The mode of the comparison ghost, when Compare is on (kept across races and tracks).
+    compare: Option<Mode>,
     /// The step fraction last drawn, so probes report where things are on screen.
     fraction: Cell<f64>,
 }
@@ -107,6 +111,7 @@ impl Sandbox {
             weights: WeightSet::NR,
             policy: None,
             rl: false,
+            compare: None,
             fraction: Cell::new(0.0),
         })
     }
@@ -125,10 +130,13 @@ impl Sandbox {
         let raceline = setup.as_ref().map(|s| raceline_view(&track, &self.vehicle, s.ego_reference.line()));
         let (mode, policy) =
             if self.rl { (Mode::Rl, self.policy.clone()) } else { (race::mode_of(self.weights), None) };
-        let race = match &setup {
+        let mut race = match &setup {
             Ok(setup) => Some(Race::paper(Arc::clone(setup), mode, policy).map_err(|e| JsError::new(&e))?),
             Err(_) => None,
         };
+        if let Some(race) = race.as_mut() {
+            self.attach_ghost(race);
+        }
         let edges = [track.left_edge(), track.right_edge()];
         let bounds = track.bounds();
         self.loaded = Some(Loaded { track, edges, bounds, raceline: raceline.map_err(Clone::clone), race });
@@ -218,6 +226,10 @@ impl Sandbox {
                 }
                 // Opponents and the ego over the fan and predictions, so each body shows whole.
                 render_race::predictions(&self.ctx, race, &view, dpr);
+                // The comparison ghost under the race's cars: the race stays the one in front.
+                if let Some(ghost) = &race.ghost {
+                    render_ghost::ghost(&self.ctx, &ghost.world, fraction, &view, dpr);
+                }
                 render_race::cars(&self.ctx, race, fraction, &view, dpr);
                 render_race::collisions(&self.ctx, race, &view, dpr);
             }

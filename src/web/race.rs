@@ -11,6 +11,7 @@ use std::sync::Arc;
 use serde_json::json;
 use wasm_bindgen::prelude::*;
 
+use super::compare::Ghost;
 use super::policy::PolicyTrace;
 use super::{Sandbox, render_race};
 use crate::planner::{FrenetState, PLANNING_STEP_S, WeightSet};
@@ -27,6 +28,8 @@ pub struct Race {
     policy: Option<Arc<PolicySelector>>,
     /// What the policy chose at each step, and its probabilities now.
     pub policy_trace: PolicyTrace,
+    /// The comparison ego stepped beside it, if any.
+    pub ghost: Option<Ghost>,
 }
 
 impl Race {
@@ -47,7 +50,7 @@ impl Race {
             Some(p) => World::with_selector(setup, &scenario, Arc::clone(p) as Arc<dyn WeightSelector>)?,
             None => World::new(setup, &scenario)?,
         };
-        let mut race = Race { scenario, world, policy, policy_trace: PolicyTrace::default() };
+        let mut race = Race { scenario, world, policy, policy_trace: PolicyTrace::default(), ghost: None };
         race.record_selection();
         Ok(race)
     }
@@ -62,6 +65,9 @@ impl Race {
     /// Advances one step (nothing once over) and records the policy's choice for the next.
     pub fn step(&mut self) {
         self.world.step();
+        if let Some(ghost) = &mut self.ghost {
+            ghost.step();
+        }
         self.record_selection();
     }
 
@@ -82,11 +88,7 @@ impl Race {
     /// the run is over the cars stay where it ended (on contact, where they touched), which is
     /// their state, not a point along their last plans.
     pub fn drawn_state(&self, car: &Car, fraction: f64) -> FrenetState {
-        if self.world.end.is_some() {
-            car.state
-        } else {
-            car.states_at(&[fraction.clamp(0.0, 1.0) * PLANNING_STEP_S])[0]
-        }
+        drawn_state(&self.world, car, fraction)
     }
 
     /// Uses `weights` for the ego now (re-planning its current step) and for later resets,
@@ -99,13 +101,44 @@ impl Race {
         self.world.set_ego_weights(weights);
         self.record_selection();
     }
+}
 
-    /// Arc-length gap s_opp − s_ego (m) to the opponent nearest along the track, if any. Every
-    /// car's s counts on from the start (no wrap at the lap), so the difference is the gap.
-    pub fn nearest_gap_m(&self) -> Option<f64> {
-        let ego_s = self.world.ego().state.s;
-        self.world.cars[1..].iter().map(|c| c.state.s - ego_s).min_by(|a, b| a.abs().total_cmp(&b.abs()))
+/// Car `car` of `world` as drawn `fraction` (0..1) through the current step (see
+/// [`Race::drawn_state`]).
+pub fn drawn_state(world: &World, car: &Car, fraction: f64) -> FrenetState {
+    if world.end.is_some() {
+        car.state
+    } else {
+        car.states_at(&[fraction.clamp(0.0, 1.0) * PLANNING_STEP_S])[0]
     }
+}
+
+/// Arc-length gap s_opp − s_ego (m) in `world` to the opponent nearest along the track, if
+/// any. Every car's s counts on from the start (no wrap at the lap), so the difference is the gap.
+pub fn nearest_gap_m(world: &World) -> Option<f64> {
+    let ego_s = world.ego().state.s;
+    world.cars[1..].iter().map(|c| c.state.s - ego_s).min_by(|a, b| a.abs().total_cmp(&b.abs()))
+}
+
+/// The ego's metrics in `world` as the page shows them (see `Sandbox::race_metrics`).
+pub fn metrics_json(w: &World) -> serde_json::Value {
+    let m = &w.metrics;
+    json!({
+        "time_s": w.time_s(),
+        "step": w.step,
+        "gap_m": nearest_gap_m(w),
+        "opponents": w.cars.len() - 1,
+        "overtakes": m.overtakes(),
+        "overtake_times_s": m.overtake_times_s,
+        "collision": m.collision,
+        "collision_time_s": m.collision_time_s,
+        "fallback_steps": m.fallback_steps,
+        "off_track_steps": m.off_track_steps,
+        "lap_time_s": m.lap_time_s,
+        "min_gap_m": m.min_gap_m.is_finite().then_some(m.min_gap_m),
+        "end": w.end.map(|e| e.name()),
+        "digest": w.digest(),
+    })
 }
 
 /// The scenario mode of `weights`: a preset when they equal one, else custom.
@@ -186,23 +219,7 @@ impl Sandbox {
     #[wasm_bindgen(js_name = raceMetrics)]
     pub fn race_metrics(&self) -> JsValue {
         let Some(race) = self.race() else { return JsValue::NULL };
-        let (w, m) = (&race.world, &race.world.metrics);
-        to_js(&json!({
-            "time_s": w.time_s(),
-            "step": w.step,
-            "gap_m": race.nearest_gap_m(),
-            "opponents": w.cars.len() - 1,
-            "overtakes": m.overtakes(),
-            "overtake_times_s": m.overtake_times_s,
-            "collision": m.collision,
-            "collision_time_s": m.collision_time_s,
-            "fallback_steps": m.fallback_steps,
-            "off_track_steps": m.off_track_steps,
-            "lap_time_s": m.lap_time_s,
-            "min_gap_m": m.min_gap_m.is_finite().then_some(m.min_gap_m),
-            "end": w.end.map(|e| e.name()),
-            "digest": w.digest(),
-        }))
+        to_js(&metrics_json(&race.world))
     }
 
     /// The scenario as the page form shows it: `{kind, gap, offset, seed}` (kind `raceline`,
@@ -310,7 +327,8 @@ impl Sandbox {
         })
     }
 
-    pub(super) fn set_race(&mut self, race: Race) {
+    pub(super) fn set_race(&mut self, mut race: Race) {
+        self.attach_ghost(&mut race);
         if let Some(loaded) = self.loaded.as_mut() {
             loaded.race = Some(race);
         }

@@ -94,7 +94,7 @@ pub fn cars(ctx: &CanvasRenderingContext2d, race: &Race, fraction: f64, view: &V
 }
 
 /// Draws one car body: its footprint filled in `fill` with a thin white outline.
-fn body(ctx: &CanvasRenderingContext2d, print: &Footprint, fill: &str, view: &ViewTransform, dpr: f64) {
+pub fn body(ctx: &CanvasRenderingContext2d, print: &Footprint, fill: &str, view: &ViewTransform, dpr: f64) {
     ctx.begin_path();
     super::render::trace_loop(ctx, view, &print.corners());
     ctx.set_fill_style_str(fill);

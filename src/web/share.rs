@@ -10,17 +10,6 @@ use super::Sandbox;
 use super::race::Race;
 use crate::sim::{Mode, link};
 
-/// The name the page's mode selector uses for `mode`.
-fn mode_name(mode: Mode) -> &'static str {
-    match mode {
-        Mode::Nr => "nr",
-        Mode::Ag => "ag",
-        Mode::Cd => "cd",
-        Mode::Rl => "rl",
-        Mode::Custom(_) => "custom",
-    }
-}
-
 #[wasm_bindgen]
 impl Sandbox {
     /// The track id the scenario of page link `text` names (a shipped track's id, or the stem of
@@ -62,6 +51,6 @@ impl Sandbox {
             }
         }
         self.set_race(new);
-        Ok(mode_name(mode).to_owned())
+        Ok(mode.name().to_owned())
     }
 }
