@@ -1,6 +1,8 @@
 // Page shell: loads the wasm module, wires the controls to the Sandbox and exposes test hooks.
 // All text from files or errors goes through textContent, never innerHTML.
 import init, { Sandbox } from './pkg/overtake.js';
+import { setupCameraControls } from './camera_controls.js';
+import { setupHelp } from './help.js';
 import { setupMetricsPanel } from './metrics_panel.js';
 import { setupPlannerControls } from './planner_controls.js';
 import { SET_COLOURS, setupPolicyPanel } from './policy_panel.js';
@@ -128,6 +130,8 @@ async function start() {
   });
 
   const controls = setupPlannerControls(sandbox, render, $);
+  setupCameraControls(sandbox, $('view'), render);
+  const help = setupHelp($);
   const updateMetrics = setupMetricsPanel($('metrics'));
   const policyPanel = setupPolicyPanel($('policy'));
   const rlOption = $('mode').querySelector('option[value="rl"]');
@@ -205,6 +209,20 @@ async function start() {
   trackSelect.disabled = false;
   await selectTrack(index.tracks[0].file);
 
+  // What a classroom link (`&hide=…`) hides: the controls a teacher wants left alone.
+  const GROUPS = {
+    track: ['#track-select', 'label[for=track-select]', 'label.file-button'],
+    mode: ['#mode', 'label[for=mode]', '#weights'],
+    compare: ['#compare', 'label[for=compare]'],
+    scenario: ['#scenario-form'],
+  };
+  let hiddenGroups = [];
+  const hideGroups = (groups) => {
+    hiddenGroups = Object.keys(GROUPS).filter((g) => groups.includes(g));
+    for (const [group, selectors] of Object.entries(GROUPS)) {
+      for (const el of document.querySelectorAll(selectors.join(','))) el.hidden = hiddenGroups.includes(group);
+    }
+  };
   const showInfeasible = $('show-infeasible');
   const follow = $('follow');
   const setToggle = (box, on, apply) => {
@@ -225,7 +243,9 @@ async function start() {
       follow: () => follow.checked,
       infeasible: () => showInfeasible.checked,
       raceline: () => showRaceline.checked,
+      hidden: () => hiddenGroups,
       set: (options) => {
+        if (options.hide !== undefined) hideGroups(options.hide);
         if (options.follow !== undefined) setToggle(follow, options.follow, (on) => sandbox.setFollow(on));
         if (options.infeasible !== undefined) {
           setToggle(showInfeasible, options.infeasible, (on) => sandbox.setShowInfeasible(on));
@@ -310,6 +330,14 @@ async function start() {
     // (with `at`, the current step).
     openLink: (text) => share.open(text),
     pageLink: (withStep = true) => share.address(withStep ? sandbox.raceState()?.step ?? null : null),
+    // The help overlay: whether it is open.
+    helpOpen: () => help.isOpen(),
+    // The view's zoom and pan: [zoom, pan_x, pan_y] (CSS px); back to the fitted view.
+    camera: () => Array.from(sandbox.camera()),
+    resetCamera: () => {
+      sandbox.resetCamera();
+      render();
+    },
     // Compare: turns the ghost on in mode `name` ('' off): whether it could; its metrics.
     setCompare,
     compareMetrics: () => sandbox.compareMetrics(),

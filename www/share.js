@@ -3,10 +3,13 @@
 // after `&` are the page's view and time cursor, validated here. "Copy link" puts the address
 // on the clipboard; back / forward (and an edited hash) reopen the link they lead to.
 
-/** The page options a link may carry: toggles are 0 or 1, `at` is a step count. */
+/** The page options a link may carry: toggles are 0 or 1, `at` is a step count, `hide` a list
+ * of control groups (a classroom link), `policy` an id. */
 const TOGGLES = ['follow', 'infeasible', 'raceline'];
 /** Largest time cursor a link may ask for, steps (about 2 h of racing); larger is clamped. */
 export const MAX_AT_STEPS = 20000;
+/** The control groups a classroom link may hide (`&hide=mode,scenario`). */
+export const HIDEABLE = ['track', 'mode', 'compare', 'scenario'];
 /** The policy id a link records in mode RL: the shipped file, or one only this browser has. */
 const SHIPPED_POLICY = 'shipped';
 
@@ -18,7 +21,7 @@ export function splitPageLink(text) {
 }
 
 /**
- * The page options in `text` (`follow=1&at=120`) as `{follow, infeasible, raceline, at,
+ * The page options in `text` (`follow=1&at=120`) as `{follow, infeasible, raceline, at, hide,
  * policy}` (absent keys absent). Throws on an unknown key, a repeated one or a bad value, with a
  * message naming the option; `at` above the limit is clamped to it.
  */
@@ -39,11 +42,18 @@ export function parseOptions(text) {
         throw new Error(`link option \`at\`: \`${shown}\` must be a whole number of steps, 0 to ${MAX_AT_STEPS}`);
       }
       options.at = Math.min(Number(value), MAX_AT_STEPS);
+    } else if (key === 'hide') {
+      const groups = value === '' ? [] : value.split(',');
+      const bad = groups.find((g) => !HIDEABLE.includes(g));
+      if (bad !== undefined) {
+        throw new Error(`link option \`hide\`: \`${bad.slice(0, 24)}\` is not a control group (${HIDEABLE.join(', ')})`);
+      }
+      options.hide = [...new Set(groups)];
     } else if (key === 'policy') {
       if (!/^[a-z]{1,16}$/.test(value)) throw new Error(`link option \`policy\`: \`${shown}\` is not a policy id`);
       options.policy = value;
     } else {
-      throw new Error(`link option \`${key.slice(0, 24)}\` is unknown (known: ${[...TOGGLES, 'at', 'policy'].join(', ')})`);
+      throw new Error(`link option \`${key.slice(0, 24)}\` is unknown (known: ${[...TOGGLES, 'at', 'hide', 'policy'].join(', ')})`);
     }
   }
   return options;
@@ -55,7 +65,7 @@ const withoutMode = (link) => link.replace(/;mode=[^;]*/, '');
 /**
  * Wires sharing. `page` gives what it acts on: `sandbox`, `$`, `Sandbox` (for the static link
  * decoder), `tracks` (the index entries), `selectTrack(file)`, `view` (`{follow, infeasible,
- * raceline}` getters and `set(options)`), `controls` (`showMode(name)`), `race` (the race
+ * raceline, hidden}` getters and `set(options)`), `controls` (`showMode(name)`), `race` (the race
  * controls), `policyId()` and `banner` (`{show, clear}`). Returns `{open(text), address(at),
  * note()}`: `note()` after every step or rebuild keeps the address in step with the race.
  */
@@ -72,6 +82,8 @@ export function setupShare(page) {
     if (!link) return '';
     const v = page.view;
     const parts = [link, `follow=${+v.follow()}`, `infeasible=${+v.infeasible()}`, `raceline=${+v.raceline()}`];
+    const hidden = v.hidden();
+    if (hidden.length > 0) parts.push(`hide=${hidden.join(',')}`);
     if (sandbox.policyState()?.active) parts.push(`policy=${page.policyId()}`);
     if (at !== null) parts.push(`at=${at}`);
     return `#${parts.join('&')}`;

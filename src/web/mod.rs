@@ -6,6 +6,7 @@
 //! field); a failed load leaves the current track untouched.
 
 mod bench;
+mod camera;
 mod compare;
 mod driving;
 mod policy;
@@ -30,7 +31,7 @@ use crate::sim::{Car, Mode, Setup};
 use crate::track::speed_profile::{self, SpeedProfile};
 use crate::track::{Track, shipped};
 use crate::vehicle::Vehicle;
-use crate::view::ViewTransform;
+use crate::view::{Camera, ViewTransform};
 use race::Race;
 pub use render::Theme;
 
@@ -83,6 +84,8 @@ pub struct Sandbox {
     rl: bool,
     /// The mode of the comparison ghost, when Compare is on (kept across races and tracks).
     compare: Option<Mode>,
+    /// The user's zoom and pan (reset with each track).
+    camera: Camera,
     /// The step fraction last drawn, so probes report where things are on screen.
     fraction: Cell<f64>,
 }
@@ -112,6 +115,7 @@ impl Sandbox {
             policy: None,
             rl: false,
             compare: None,
+            camera: Camera::default(),
             fraction: Cell::new(0.0),
         })
     }
@@ -140,6 +144,7 @@ impl Sandbox {
         let edges = [track.left_edge(), track.right_edge()];
         let bounds = track.bounds();
         self.loaded = Some(Loaded { track, edges, bounds, raceline: raceline.map_err(Clone::clone), race });
+        self.camera = Camera::default();
         Ok(())
     }
 
@@ -306,9 +311,11 @@ impl Sandbox {
             let centre = line.to_cartesian(crate::geometry::Frenet { s: car.state.s, n: car.state.n });
             let half = DVec2::splat(FOLLOW_HALF_SPAN_M);
             let around = crate::geometry::Bounds { min: centre - half, max: centre + half };
-            return Some(ViewTransform::fit(around, self.size_px(), margin));
+            return Some(
+                self.camera.apply(ViewTransform::fit(around, self.size_px(), margin), self.size_px()),
+            );
         }
-        Some(ViewTransform::fit(bounds, self.size_px(), margin))
+        Some(self.camera.apply(ViewTransform::fit(bounds, self.size_px(), margin), self.size_px()))
     }
 }
 
