@@ -2,6 +2,7 @@
 // All text from files or errors goes through textContent, never innerHTML.
 import init, { Sandbox } from './pkg/overtake.js';
 import { setupCameraControls } from './camera_controls.js';
+import { setupCostPanel } from './cost_panel.js';
 import { setupHelp } from './help.js';
 import { setupMetricsPanel } from './metrics_panel.js';
 import { setupPlannerControls } from './planner_controls.js';
@@ -133,10 +134,12 @@ async function start() {
   setupCameraControls(sandbox, $('view'), render);
   const help = setupHelp($);
   const updateMetrics = setupMetricsPanel($('metrics'));
+  const updateCosts = setupCostPanel($('costs'));
   const policyPanel = setupPolicyPanel($('policy'));
   const rlOption = $('mode').querySelector('option[value="rl"]');
   const showStatus = () => {
     updateMetrics(sandbox.raceMetrics(), sandbox.compareMetrics());
+    updateCosts(Array.from(sandbox.candidateInfo(sandbox.chosenCandidate())));
     policyPanel.update(sandbox.policyState(), sandbox.policyHistory());
     // In RL mode the sliders follow the set the policy chose for this step.
     if ($('mode').value === 'rl') controls.showWeights();
@@ -178,6 +181,20 @@ async function start() {
     policyPanel.showError(`RL mode unavailable: ${error.message ?? error}`);
   }
   if (loaded.ok) controls.setMode('rl');
+  // Data out: the trace so far, named after the track and the run's digest.
+  const download = (name, text, type) => {
+    const url = URL.createObjectURL(new Blob([text], { type }));
+    const a = document.createElement('a');
+    a.href = url;
+    a.download = name;
+    a.click();
+    setTimeout(() => URL.revokeObjectURL(url), 1000);
+  };
+  const traceName = (ext) => `overtake-${sandbox.trackId()}-${sandbox.raceState()?.digest ?? 'none'}.${ext}`;
+  $('export-csv').addEventListener('click', () => download(traceName('csv'), sandbox.traceCsv(), 'text/csv'));
+  $('export-json').addEventListener('click', () =>
+    download(traceName('json'), sandbox.traceJson(), 'application/json'),
+  );
   // Compare: a ghost ego in another mode on the same scenario, from the start to this step.
   const compareSelect = $('compare');
   const setCompare = (name) => {

@@ -1,7 +1,7 @@
 // Planner controls: mode and the five log-scale weight sliders, fan toggles, and the hover
 // breakdown of a candidate's cost terms. Text goes through textContent only.
 
-const TERMS = [
+export const TERMS = [
   ['rl', 'w_rl', 'raceline'],
   ['v', 'w_v', 'velocity'],
   ['a', 'w_a', 'acceleration'],
@@ -13,7 +13,7 @@ const CHECKS = ['curvature', 'speed', 'track limits', 'engine', 'gg limit'];
 const LOG_MIN = -2;
 const LOG_MAX = 9;
 
-const fmt = (x) => (Math.abs(x) >= 1e4 || (Math.abs(x) < 0.01 && x !== 0) ? x.toExponential(1) : x.toPrecision(3));
+export const fmt = (x) => (Math.abs(x) >= 1e4 || (Math.abs(x) < 0.01 && x !== 0) ? x.toExponential(1) : x.toPrecision(3));
 
 /** Wires the controls to `sandbox`; `render(fraction)` redraws. Returns the control API. */
 export function setupPlannerControls(sandbox, render, $) {

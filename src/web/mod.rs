@@ -9,6 +9,7 @@ mod bench;
 mod camera;
 mod compare;
 mod driving;
+mod export;
 mod policy;
 mod race;
 mod render;

@@ -46,10 +46,12 @@ impl Race {
             (Mode::Rl, None) => return Err("mode rl: no policy is loaded".to_owned()),
             _ => None,
         };
-        let world = match &policy {
+        let mut world = match &policy {
             Some(p) => World::with_selector(setup, &scenario, Arc::clone(p) as Arc<dyn WeightSelector>)?,
             None => World::new(setup, &scenario)?,
         };
+        // For the trace export (a lap is about 450 steps of one row per car: ~100 kB).
+        world.record_trace();
         let mut race = Race { scenario, world, policy, policy_trace: PolicyTrace::default(), ghost: None };
         race.record_selection();
         Ok(race)
