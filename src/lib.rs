@@ -6,6 +6,7 @@
 
 pub mod dynamics;
 pub mod geometry;
+pub mod history;
 pub mod planner;
 pub mod rl;
 pub mod rng;

@@ -102,9 +102,13 @@ impl Sandbox {
     }
 
     /// The drawn candidate of the ego under the CSS-pixel point (`x`, `y`), within 8 px, or −1:
-    /// the chosen trajectory when it is in reach (it is drawn on top), else the nearest.
+    /// the chosen trajectory when it is in reach (it is drawn on top), else the nearest. None
+    /// (−1) while a recorded step is replayed: its fan is not drawn.
     #[wasm_bindgen(js_name = candidateAt)]
     pub fn candidate_at(&self, x: f64, y: f64) -> i32 {
+        if self.race().is_some_and(|r| r.replay().is_some()) {
+            return -1;
+        }
         let (Some(plan), Some(view)) = (self.ego_plan(), self.view()) else { return -1 };
         let target = DVec2::new(x, y) * self.device_pixel_ratio;
         let reach2 = (PICK_RADIUS_CSS_PX * self.device_pixel_ratio).powi(2);

@@ -1,7 +1,8 @@
 //! The wasm-bindgen API the page calls: load tracks, size the canvas, draw, race.
 //!
 //! A thin shell over the library: parsing and geometry live in `track`, the simulation in
-//! `sim`, the drawing in [`render`], [`render_plan`] and [`render_race`]. Errors come back to
+//! `sim`, the drawing in [`render`], [`render_plan`], [`render_race`] and (a recorded step of
+//! the race's [`crate::history`], while scrubbed back) [`render_replay`]. Errors come back to
 //! JavaScript as `Error` objects whose message names the file, line and column (or the scenario
 //! field); a failed load leaves the current track untouched.
 
@@ -12,6 +13,8 @@ mod race;
 mod render;
 mod render_plan;
 mod render_race;
+mod render_replay;
+mod scrub;
 
 use std::cell::Cell;
 use std::sync::Arc;
@@ -185,7 +188,8 @@ impl Sandbox {
 
     /// Draws the current track, the cars `fraction` (0..1) of the way through the current
     /// step, the interaction zones, the ego's candidate fan, the opponents' predictions and any
-    /// collision (or only the background before the first load).
+    /// collision (or only the background before the first load). Scrubbed back to a recorded
+    /// step, draws that step instead (`fraction` is ignored; no fan, the chosen trajectory).
     pub fn render(&self, fraction: f64) {
         let fraction = if fraction.is_finite() { fraction.clamp(0.0, 1.0) } else { 0.0 };
         self.fraction.set(fraction);
@@ -209,7 +213,10 @@ impl Sandbox {
                     self.theme,
                 );
             }
-            if let Some(race) = self.race() {
+            if let Some((race, frame)) = self.race().and_then(|r| Some((r, r.replay()?))) {
+                let (setup, events) = (race.world.setup(), &race.world.events);
+                render_replay::frame(&self.ctx, setup, events, frame, &view, self.device_pixel_ratio);
+            } else if let Some(race) = self.race() {
                 let dpr = self.device_pixel_ratio;
                 render_race::zones(&self.ctx, race, fraction, &view);
                 if let Some(plan) = &race.world.ego().plan {
@@ -288,9 +295,10 @@ impl Sandbox {
         if self.follow
             && let Some(race) = self.race()
         {
-            let car = race.world.ego();
+            // Scrubbed back, the camera follows the ego as it was at the replayed step.
+            let state = race.replay().map_or(race.world.ego().state, |f| f.ego().state);
             let line = race.world.setup().ego_reference.line();
-            let centre = line.to_cartesian(crate::geometry::Frenet { s: car.state.s, n: car.state.n });
+            let centre = line.to_cartesian(crate::geometry::Frenet { s: state.s, n: state.n });
             let half = DVec2::splat(FOLLOW_HALF_SPAN_M);
             let around = crate::geometry::Bounds { min: centre - half, max: centre + half };
             return Some(ViewTransform::fit(around, self.size_px(), margin));

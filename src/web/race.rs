@@ -4,7 +4,8 @@
 //! The scenario is kept beside the world because the page changes the ego's weights live: the
 //! world re-plans its current step, while the scenario's mode follows the selector so that a
 //! reset, `runToEnd` and the link replay from the start with the weights now selected. In mode
-//! rl the race also keeps the policy (a reset needs it) and what it chose at every step.
+//! rl the race also keeps the policy (a reset needs it) and what it chose at every step. Every
+//! step is recorded in the race's [`History`], which the scrub bar replays (see `crate::history`).
 
 use std::sync::Arc;
 
@@ -13,7 +14,8 @@ use wasm_bindgen::prelude::*;
 
 use super::policy::PolicyTrace;
 use super::{Sandbox, render_race};
-use crate::planner::{FrenetState, PLANNING_STEP_S, WeightSet};
+use crate::history::{self, Frame, History};
+use crate::planner::{FrenetState, WeightSet};
 use crate::rl::PolicySelector;
 use crate::sim::{Car, Mode, OpponentKind, OpponentStart, Scenario, Setup, WeightSelector, World, link};
 
@@ -27,6 +29,8 @@ pub struct Race {
     policy: Option<Arc<PolicySelector>>,
     /// What the policy chose at each step, and its probabilities now.
     pub policy_trace: PolicyTrace,
+    /// Every step so far, as drawn, and the step on show.
+    pub history: History,
 }
 
 impl Race {
@@ -47,7 +51,13 @@ impl Race {
             Some(p) => World::with_selector(setup, &scenario, Arc::clone(p) as Arc<dyn WeightSelector>)?,
             None => World::new(setup, &scenario)?,
         };
-        let mut race = Race { scenario, world, policy, policy_trace: PolicyTrace::default() };
+        let mut race = Race {
+            scenario,
+            world,
+            policy,
+            policy_trace: PolicyTrace::default(),
+            history: History::default(),
+        };
         race.record_selection();
         Ok(race)
     }
@@ -74,19 +84,22 @@ impl Race {
         self.record_selection();
     }
 
+    /// Records the current step (after a step or a re-plan; the view goes live).
     fn record_selection(&mut self) {
         self.policy_trace.record(&self.world, self.policy.as_deref());
+        self.history.record(&self.world);
+    }
+
+    /// The recorded frame shown instead of the live step, while scrubbed back.
+    pub fn replay(&self) -> Option<&Frame> {
+        self.history.replay()
     }
 
     /// Car `car`'s state as drawn `fraction` (0..1) of the way through the current step. Once
     /// the run is over the cars stay where it ended (on contact, where they touched), which is
     /// their state, not a point along their last plans.
     pub fn drawn_state(&self, car: &Car, fraction: f64) -> FrenetState {
-        if self.world.end.is_some() {
-            car.state
-        } else {
-            car.states_at(&[fraction.clamp(0.0, 1.0) * PLANNING_STEP_S])[0]
-        }
+        history::drawn_state(&self.world, car, fraction)
     }
 
     /// Uses `weights` for the ego now (re-planning its current step) and for later resets,

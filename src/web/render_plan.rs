@@ -9,6 +9,10 @@ use crate::view::ViewTransform;
 /// Colour steps of the fan: each step's candidates are stroked as one path, so a frame makes
 /// a few dozen canvas strokes instead of one per candidate.
 const COST_BUCKETS: usize = 24;
+/// The chosen trajectory.
+pub const CHOSEN_STROKE: &str = "#1d4ed8";
+/// The chosen trajectory of a fallback step (no candidate was feasible).
+pub const FALLBACK_STROKE: &str = "#c026d3";
 
 /// Colour of a feasible candidate by its cost rank `t` in [0, 1]: green (cheapest) → red.
 fn cost_colour(t: f64) -> String {
@@ -64,7 +68,7 @@ pub fn fan(
         }
         ctx.stroke();
     }
-    ctx.set_stroke_style_str(if plan.fallback.is_some() { "#c026d3" } else { "#1d4ed8" });
+    ctx.set_stroke_style_str(if plan.fallback.is_some() { FALLBACK_STROKE } else { CHOSEN_STROKE });
     ctx.set_line_width(3.5 * dpr);
     ctx.begin_path();
     trace_candidate(ctx, plan, plan.chosen, view);

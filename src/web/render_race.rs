@@ -9,7 +9,7 @@ use super::race::Race;
 use crate::geometry::Frenet;
 use crate::sim::collision::Footprint;
 use crate::sim::zone::{ZONE_AHEAD_M, ZONE_BEHIND_M};
-use crate::sim::{EventKind, Role};
+use crate::sim::{Event, EventKind, Role, Setup};
 use crate::view::ViewTransform;
 
 /// Fill of the ego's body.
@@ -17,7 +17,7 @@ pub const EGO_FILL: &str = "#0f766e";
 /// Fill of an opponent's body: orange, apart from the ego's teal and the fan's greens and reds.
 pub const OPPONENT_FILL: &str = "#ea580c";
 /// Dashes of an opponent's predicted trajectory.
-const PREDICTION_STROKE: &str = "rgba(234,88,12,0.9)";
+pub const PREDICTION_STROKE: &str = "rgba(234,88,12,0.9)";
 /// The interaction zone's shading: light enough that the edges and the fan show through.
 const ZONE_FILL: &str = "rgba(245,158,11,0.16)";
 /// The collision marker.
@@ -28,13 +28,22 @@ const ZONE_STEP_M: f64 = 2.0;
 /// Shades each opponent's interaction zone: the full track width from 50 m behind the opponent
 /// (as drawn `fraction` through the step) to 20 m ahead, between the edges of the track there.
 pub fn zones(ctx: &CanvasRenderingContext2d, race: &Race, fraction: f64, view: &ViewTransform) {
-    let setup = race.world.setup();
+    let opponent_s = opponents(race).map(|car| race.drawn_state(car, fraction).s);
+    zone_bands(ctx, race.world.setup(), opponent_s, view);
+}
+
+/// Shades the interaction zone of an opponent at each arc length in `opponent_s` (m).
+pub fn zone_bands(
+    ctx: &CanvasRenderingContext2d,
+    setup: &Setup,
+    opponent_s: impl Iterator<Item = f64>,
+    view: &ViewTransform,
+) {
     let reference = &setup.ego_reference;
     let line = reference.line();
     let samples = ((ZONE_BEHIND_M + ZONE_AHEAD_M) / ZONE_STEP_M).ceil() as usize;
     ctx.set_fill_style_str(ZONE_FILL);
-    for car in opponents(race) {
-        let s_opp = race.drawn_state(car, fraction).s;
+    for s_opp in opponent_s {
         let at =
             |k: usize| s_opp - ZONE_BEHIND_M + (ZONE_BEHIND_M + ZONE_AHEAD_M) * k as f64 / samples as f64;
         ctx.begin_path();
@@ -94,7 +103,7 @@ pub fn cars(ctx: &CanvasRenderingContext2d, race: &Race, fraction: f64, view: &V
 }
 
 /// Draws one car body: its footprint filled in `fill` with a thin white outline.
-fn body(ctx: &CanvasRenderingContext2d, print: &Footprint, fill: &str, view: &ViewTransform, dpr: f64) {
+pub fn body(ctx: &CanvasRenderingContext2d, print: &Footprint, fill: &str, view: &ViewTransform, dpr: f64) {
     ctx.begin_path();
     super::render::trace_loop(ctx, view, &print.corners());
     ctx.set_fill_style_str(fill);
@@ -107,9 +116,14 @@ fn body(ctx: &CanvasRenderingContext2d, print: &Footprint, fill: &str, view: &Vi
 /// Marks each collision of the run with a red ring and cross between the two cars' centres at
 /// contact; drawn from the events, so it stays after the run has ended.
 pub fn collisions(ctx: &CanvasRenderingContext2d, race: &Race, view: &ViewTransform, dpr: f64) {
+    rings(ctx, &collision_marks(race, view, dpr), dpr);
+}
+
+/// Draws collision markers at `marks` (device-px centre and radius).
+pub fn rings(ctx: &CanvasRenderingContext2d, marks: &[(DVec2, f64)], dpr: f64) {
     ctx.set_line_width(3.0 * dpr);
     ctx.set_stroke_style_str(COLLISION_STROKE);
-    for (centre, r) in collision_marks(race, view, dpr) {
+    for &(centre, r) in marks {
         ctx.begin_path();
         let _ = ctx.arc(centre.x, centre.y, r, 0.0, std::f64::consts::TAU);
         let d = r * std::f64::consts::FRAC_1_SQRT_2;
@@ -124,10 +138,20 @@ pub fn collisions(ctx: &CanvasRenderingContext2d, race: &Race, view: &ViewTransf
 /// Device-pixel centre and radius of each collision marker: midway between the two cars'
 /// centres at contact, at least 12 CSS px across and at least the cars' size when zoomed in.
 pub fn collision_marks(race: &Race, view: &ViewTransform, dpr: f64) -> Vec<(DVec2, f64)> {
+    collision_marks_until(&race.world.events, f64::INFINITY, view, dpr)
+}
+
+/// [`collision_marks`] of the collisions among `events` that happened by `time_s` (s).
+pub fn collision_marks_until(
+    events: &[Event],
+    time_s: f64,
+    view: &ViewTransform,
+    dpr: f64,
+) -> Vec<(DVec2, f64)> {
     let r = (12.0 * dpr).max(4.0 * view.scale);
-    race.world
-        .events
+    events
         .iter()
+        .filter(|event| event.time_s <= time_s)
         .filter_map(|event| match event.kind {
             EventKind::Collision { positions: [a, b], .. } => {
                 Some((view.to_px(0.5 * (DVec2::from(a) + DVec2::from(b))), r))
