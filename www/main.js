@@ -5,6 +5,7 @@ import { setupMetricsPanel } from './metrics_panel.js';
 import { setupPlannerControls } from './planner_controls.js';
 import { SET_COLOURS, setupPolicyPanel } from './policy_panel.js';
 import { setupRaceControls } from './race_controls.js';
+import { setupTimeline } from './timeline.js';
 
 const $ = (id) => document.getElementById(id);
 const errorBox = $('error');
@@ -85,9 +86,12 @@ async function start() {
 
   const dark = window.matchMedia('(prefers-color-scheme: dark)');
   sandbox.setDarkTheme(dark.matches);
+  // The history plots read their colours from CSS, so they redraw too (once they exist).
+  let redrawPlots = () => {};
   dark.addEventListener('change', (event) => {
     sandbox.setDarkTheme(event.matches);
     render();
+    redrawPlots();
   });
 
   const stage = $('stage');
@@ -128,7 +132,13 @@ async function start() {
   const updateMetrics = setupMetricsPanel($('metrics'));
   const policyPanel = setupPolicyPanel($('policy'));
   const rlOption = $('mode').querySelector('option[value="rl"]');
+  const timeline = setupTimeline(sandbox, $, render, {
+    pause: () => race?.setPlaying(false),
+    playing: () => race?.playing() ?? false,
+  });
+  redrawPlots = timeline.redraw;
   const showStatus = () => {
+    timeline.update();
     updateMetrics(sandbox.raceMetrics());
     policyPanel.update(sandbox.policyState(), sandbox.policyHistory());
     // In RL mode the sliders follow the set the policy chose for this step.
@@ -247,6 +257,15 @@ async function start() {
     opponentProbe: () => Array.from(sandbox.opponentProbe()),
     // CSS-pixel [x, y, r, ...] of the collision markers as last drawn.
     collisionProbe: () => Array.from(sandbox.collisionProbe()),
+    // The recorded history: {length, cursor, live} (plus first, last, max frames kept, bytes).
+    history: () => timeline.info(),
+    // Pauses and shows recorded step `step` (the live end or later: live again); returns
+    // {step, time_s, ego: {s, n, v}} of the step shown. Nothing is simulated.
+    scrubTo: (step) => timeline.scrubTo(step),
+    // The history plots in device px of #history-plot: {x, y, width, height, rows, cursorX}.
+    plotsArea: () => timeline.plotsArea(),
+    // CSS-pixel [x, y] of the ego as last drawn (live, or at the replayed step).
+    egoProbe: () => Array.from(sandbox.egoProbe()),
   };
   $('loading').hidden = true;
   window.__ready = true;

@@ -32,6 +32,12 @@ export function setupRaceControls(sandbox, render, $, onStep, banner) {
   const over = () => sandbox.stepRace(0);
 
   const setPlaying = (on) => {
+    // Play resumes from the live end: leave a replayed step first.
+    if (on && sandbox.historyInfo()?.live === false) {
+      sandbox.scrubTo(Infinity);
+      onStep();
+      render(0);
+    }
     playing = on;
     play.textContent = on ? 'Pause' : 'Play';
     last = null;
