@@ -26,6 +26,11 @@ export function setupTimeline(sandbox, $, render, clock) {
       data = [];
       return;
     }
+    // At the bound the oldest steps go: drop them here too rather than fetch everything.
+    if (h.first > first && h.first < first + data.length / STRIDE) {
+      data.splice(0, (h.first - first) * STRIDE);
+      first = h.first;
+    }
     const fetched = data.length / STRIDE;
     if (h.first !== first || fetched === 0 || first + fetched - 1 > h.last) {
       first = h.first;
@@ -42,6 +47,7 @@ export function setupTimeline(sandbox, $, render, clock) {
   /** Shows the history's range and cursor in the bar and redraws the plots. */
   const show = (h) => {
     scrub.disabled = !h;
+    $('plots').hidden = !h;
     if (h) {
       scrub.min = String(h.first);
       scrub.max = String(h.last);

@@ -155,6 +155,14 @@ test('the plots draw four rows and their cursor follows the scrub position and c
   // The 60 steps take 21 s and the time axis is at least 30 s wide: halfway is 15 s.
   assert.ok(Math.abs(h.cursor - Math.round(15 / 0.35)) <= 1, `clicked to step ${h.cursor}`);
   assert.ok((await plotPixels(page)).cursorColumn > p.cursorColumn);
+  // The dark theme redraws the plots in its text colour; the cursor is found in it.
+  await page.emulateMedia({ colorScheme: 'dark' });
+  await page.waitForFunction(() => matchMedia('(prefers-color-scheme: dark)').matches);
+  const dark = await plotPixels(page);
+  assert.ok(Math.abs(dark.cursorColumn - dark.area.cursorX) <= 1, `dark cursor at ${dark.cursorColumn}`);
+  assert.ok(dark.cursorPixels > 0.8 * dark.area.height, `dark cursor ${dark.cursorPixels} px tall`);
+  for (const [i, count] of dark.rows.entries()) assert.ok(count > 20, `dark row ${i}: ${count} drawn pixels`);
+  await page.screenshot({ path: join(SCREENSHOTS, 'history-plots-dark.png') });
   assert.deepEqual(errors, []);
   await page.close();
 });
