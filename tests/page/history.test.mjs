@@ -157,7 +157,14 @@ test('the plots draw four rows and their cursor follows the scrub position and c
   assert.ok((await plotPixels(page)).cursorColumn > p.cursorColumn);
   // The dark theme redraws the plots in its text colour; the cursor is found in it.
   await page.emulateMedia({ colorScheme: 'dark' });
-  await page.waitForFunction(() => matchMedia('(prefers-color-scheme: dark)').matches);
+  // The media change event comes at the next rendering step: wait for the cursor's new colour.
+  await page.waitForFunction(() => {
+    const canvas = document.getElementById('history-plot');
+    const a = window.overtake.plotsArea();
+    const [r, g, b] = canvas.getContext('2d').getImageData(a.cursorX, a.y + a.height / 2, 1, 1).data;
+    const fg = getComputedStyle(document.getElementById('plots')).color.match(/\d+/g).map(Number);
+    return matchMedia('(prefers-color-scheme: dark)').matches && Math.hypot(r - fg[0], g - fg[1], b - fg[2]) < 40;
+  });
   const dark = await plotPixels(page);
   assert.ok(Math.abs(dark.cursorColumn - dark.area.cursorX) <= 1, `dark cursor at ${dark.cursorColumn}`);
   assert.ok(dark.cursorPixels > 0.8 * dark.area.height, `dark cursor ${dark.cursorPixels} px tall`);
