@@ -10,7 +10,8 @@ use std::sync::Arc;
 use wasm_bindgen::prelude::*;
 
 use super::Sandbox;
-use super::race::{Race, drawn_state, metrics_json, to_js};
+use super::race::{Race, metrics_json, to_js};
+use crate::history::drawn_state;
 use crate::planner::WeightSet;
 use crate::rl::PolicySelector;
 use crate::sim::{Mode, WeightSelector, World};

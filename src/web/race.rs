@@ -4,7 +4,8 @@
 //! The scenario is kept beside the world because the page changes the ego's weights live: the
 //! world re-plans its current step, while the scenario's mode follows the selector so that a
 //! reset, `runToEnd` and the link replay from the start with the weights now selected. In mode
-//! rl the race also keeps the policy (a reset needs it) and what it chose at every step.
+//! rl the race also keeps the policy (a reset needs it) and what it chose at every step. Every
+//! step is recorded in the race's [`History`], which the scrub bar replays (see `crate::history`).
 
 use std::sync::Arc;
 
@@ -14,7 +15,8 @@ use wasm_bindgen::prelude::*;
 use super::compare::Ghost;
 use super::policy::PolicyTrace;
 use super::{Sandbox, render_race};
-use crate::planner::{FrenetState, PLANNING_STEP_S, WeightSet};
+use crate::history::{self, Frame, History};
+use crate::planner::{FrenetState, WeightSet};
 use crate::rl::PolicySelector;
 use crate::sim::{Car, Mode, OpponentKind, OpponentStart, Scenario, Setup, WeightSelector, World, link};
 
@@ -28,6 +30,8 @@ pub struct Race {
     policy: Option<Arc<PolicySelector>>,
     /// What the policy chose at each step, and its probabilities now.
     pub policy_trace: PolicyTrace,
+    /// Every step so far, as drawn, and the step on show.
+    pub history: History,
     /// The comparison ego stepped beside it, if any.
     pub ghost: Option<Ghost>,
 }
@@ -52,7 +56,14 @@ impl Race {
         };
         // For the trace export (a lap is about 450 steps of one row per car: ~100 kB).
         world.record_trace();
-        let mut race = Race { scenario, world, policy, policy_trace: PolicyTrace::default(), ghost: None };
+        let mut race = Race {
+            scenario,
+            world,
+            policy,
+            policy_trace: PolicyTrace::default(),
+            history: History::default(),
+            ghost: None,
+        };
         race.record_selection();
         Ok(race)
     }
@@ -82,15 +93,22 @@ impl Race {
         self.record_selection();
     }
 
+    /// Records the current step (after a step or a re-plan; the view goes live).
     fn record_selection(&mut self) {
         self.policy_trace.record(&self.world, self.policy.as_deref());
+        self.history.record(&self.world);
+    }
+
+    /// The recorded frame shown instead of the live step, while scrubbed back.
+    pub fn replay(&self) -> Option<&Frame> {
+        self.history.replay()
     }
 
     /// Car `car`'s state as drawn `fraction` (0..1) of the way through the current step. Once
     /// the run is over the cars stay where it ended (on contact, where they touched), which is
     /// their state, not a point along their last plans.
     pub fn drawn_state(&self, car: &Car, fraction: f64) -> FrenetState {
-        drawn_state(&self.world, car, fraction)
+        history::drawn_state(&self.world, car, fraction)
     }
 
     /// Uses `weights` for the ego now (re-planning its current step) and for later resets,
@@ -102,16 +120,6 @@ impl Race {
         self.scenario.mode = mode_of(weights);
         self.world.set_ego_weights(weights);
         self.record_selection();
-    }
-}
-
-/// Car `car` of `world` as drawn `fraction` (0..1) through the current step (see
-/// [`Race::drawn_state`]).
-pub fn drawn_state(world: &World, car: &Car, fraction: f64) -> FrenetState {
-    if world.end.is_some() {
-        car.state
-    } else {
-        car.states_at(&[fraction.clamp(0.0, 1.0) * PLANNING_STEP_S])[0]
     }
 }
 

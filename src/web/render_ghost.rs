@@ -4,9 +4,9 @@
 use wasm_bindgen::JsValue;
 use web_sys::CanvasRenderingContext2d;
 
-use super::race::drawn_state;
 use super::render_race::{OPPONENT_FILL, body};
 use crate::geometry::Frenet;
+use crate::history::drawn_state;
 use crate::sim::World;
 use crate::view::ViewTransform;
 

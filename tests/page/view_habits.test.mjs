@@ -48,7 +48,7 @@ test('wheel zoom, drag pan, double-click and keys move the view as expected', as
     assert.ok(Math.hypot(x - after[i][0] - dpr * 60, y - after[i][1] - dpr * 25) < 0.5, `drag point ${i}`);
   });
   await page.screenshot({ path: join(SCREENSHOTS, 'view-zoomed.png') });
-  await page.mouse.dblclick(box.x + 40, box.y + 40);
+  await page.mouse.dblclick(box.x + box.width * 0.55, box.y + box.height * 0.5);
   assert.deepEqual(await camera(page), [1, 0, 0]);
   assert.deepEqual(await edgePoints(page), before);
   // Keys: + zooms about the centre, 0 resets, and nothing happens while typing in a field.
