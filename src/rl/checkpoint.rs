@@ -42,17 +42,27 @@ fn json<T: DeserializeOwned>(meta: &HashMap<String, String>, key: &str) -> Resul
 impl Checkpoint {
     /// The checkpoint as safetensors bytes.
     pub fn to_bytes(&self) -> Result<Vec<u8>, RlError> {
-        let p = &self.policy;
+        Checkpoint::bytes_of(&self.policy, &self.action_library, self.ppo.as_ref(), self.env_steps)
+    }
+
+    /// The bytes [`Checkpoint::to_bytes`] gives for these parts, without owning the policy (so a
+    /// training run can save its policy mid-run and go on).
+    pub fn bytes_of(
+        p: &Policy,
+        action_library: &str,
+        ppo: Option<&PpoConfig>,
+        env_steps: u64,
+    ) -> Result<Vec<u8>, RlError> {
         let mut meta = HashMap::new();
         meta.insert("format".to_owned(), FORMAT.to_owned());
         meta.insert("obs_spec".to_owned(), to_json(&p.spec())?);
         meta.insert("actions".to_owned(), p.actions().to_string());
-        meta.insert("action_library".to_owned(), self.action_library.clone());
+        meta.insert("action_library".to_owned(), action_library.to_owned());
         meta.insert("policy_config".to_owned(), to_json(p.config())?);
-        if let Some(ppo) = &self.ppo {
+        if let Some(ppo) = ppo {
             meta.insert("ppo_config".to_owned(), to_json(ppo)?);
         }
-        meta.insert("env_steps".to_owned(), self.env_steps.to_string());
+        meta.insert("env_steps".to_owned(), env_steps.to_string());
         let params = p.named_params()?;
         let bytes: Vec<Vec<u8>> =
             params.iter().map(|(_, _, v)| v.iter().flat_map(|x| x.to_le_bytes()).collect()).collect();

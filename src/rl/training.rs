@@ -46,31 +46,147 @@ impl RaceTraining {
     }
 }
 
+/// The shipped tracks `overtake train` trains on by default, by id.
+pub const TRAINING_TRACKS: [&str; 3] = ["training_park", "oval", "banked_oval"];
+
+impl RaceTraining {
+    /// The browser's defaults for `total_steps` env steps from `seed`: those of
+    /// [`RaceTraining::new`] but 2 environments of 128 steps (256 env steps per update),
+    /// minibatches of 128 and one thread, so an update takes about a second in a Web Worker.
+    pub fn browser(seed: u64, total_steps: u64) -> RaceTraining {
+        let mut training = RaceTraining::new(seed, total_steps);
+        training.envs = 2;
+        training.ppo.n_steps = 128;
+        training.ppo.minibatch_size = 128;
+        training.ppo.threads = 1;
+        training
+    }
+}
+
+/// The setups of the shipped [`TRAINING_TRACKS`] with the default planner grid (the raceline
+/// of each is optimised here, once).
+pub fn training_setups() -> Result<Vec<Arc<Setup>>, RlError> {
+    TRAINING_TRACKS
+        .iter()
+        .map(|&id| {
+            let track = crate::track::shipped::shipped(id)
+                .ok_or_else(|| RlError::InvalidConfig(format!("training track `{id}` is not shipped")))?
+                .map_err(|e| RlError::InvalidConfig(format!("training track `{id}`: {e}")))?;
+            Setup::new(id, track, crate::planner::PlannerConfig::default())
+                .map(Arc::new)
+                .map_err(|e| RlError::InvalidConfig(format!("training track `{id}`: {e}")))
+        })
+        .collect()
+}
+
+/// A racing training run advanced one PPO update at a time (the browser worker's loop, which
+/// must stop between updates to read pause and stop messages).
+pub struct RaceSession {
+    trainer: Trainer<RaceEnv>,
+    training: RaceTraining,
+    /// The action library as checkpoint JSON.
+    library: String,
+}
+
+impl RaceSession {
+    /// The envs, policy and optimiser of `training` on `setups` (the training tracks); a bad
+    /// config (0 envs, steps or epochs) is an [`RlError::InvalidConfig`] naming it.
+    pub fn new(setups: &[Arc<Setup>], training: &RaceTraining) -> Result<RaceSession, RlError> {
+        if training.envs == 0 {
+            return Err(RlError::InvalidConfig("envs is 0, must be at least 1".to_owned()));
+        }
+        let envs = (0..training.envs)
+            .map(|_| RaceEnv::new(setups.to_vec(), training.env.clone()))
+            .collect::<Result<Vec<_>, String>>()
+            .map_err(RlError::InvalidConfig)?;
+        let actions = training.env.library.len();
+        let policy = Policy::new(RACE_SPEC, actions, training.policy.clone(), training.ppo.seed)?;
+        let trainer = Trainer::new(envs, policy, training.ppo.clone())?;
+        let library = serde_json::to_string(&training.env.library)
+            .map_err(|e| RlError::InvalidConfig(format!("action library: {e}")))?;
+        Ok(RaceSession { trainer, training: training.clone(), library })
+    }
+
+    /// Environment steps taken so far, summed over envs.
+    pub fn env_steps(&self) -> u64 {
+        self.trainer.env_steps()
+    }
+
+    /// True once `ppo.total_steps` env steps have been taken.
+    pub fn done(&self) -> bool {
+        self.env_steps() >= self.training.ppo.total_steps
+    }
+
+    /// One PPO update (a rollout of `envs × n_steps` env steps, then the epochs); as
+    /// [`Trainer::update`], so a session gives the same policy as [`train`].
+    pub fn update(&mut self) -> Result<UpdateLog, RlError> {
+        self.trainer.update()
+    }
+
+    /// The policy as it is now, as checkpoint bytes (the same layout [`train`] returns).
+    pub fn checkpoint_bytes(&self) -> Result<Vec<u8>, RlError> {
+        Checkpoint::bytes_of(self.trainer.policy(), &self.library, Some(&self.training.ppo), self.env_steps())
+    }
+
+    /// Ends the run, returning its checkpoint.
+    pub fn into_checkpoint(self) -> Checkpoint {
+        let env_steps = self.trainer.env_steps();
+        Checkpoint {
+            policy: self.trainer.into_policy(),
+            action_library: self.library,
+            ppo: Some(self.training.ppo),
+            env_steps,
+        }
+    }
+}
+
 /// Trains on `setups` (the training tracks) and returns the checkpoint; `on_update` sees each
 /// update's log line.
 pub fn train(
     setups: &[Arc<Setup>],
     training: &RaceTraining,
-    on_update: impl FnMut(&UpdateLog),
+    mut on_update: impl FnMut(&UpdateLog),
 ) -> Result<Checkpoint, RlError> {
-    if training.envs == 0 {
-        return Err(RlError::InvalidConfig("envs is 0, must be at least 1".to_owned()));
+    let mut session = RaceSession::new(setups, training)?;
+    while !session.done() {
+        let log = session.update()?;
+        on_update(&log);
     }
-    let envs = (0..training.envs)
-        .map(|_| RaceEnv::new(setups.to_vec(), training.env.clone()))
-        .collect::<Result<Vec<_>, String>>()
-        .map_err(RlError::InvalidConfig)?;
-    let actions = training.env.library.len();
-    let policy = Policy::new(RACE_SPEC, actions, training.policy.clone(), training.ppo.seed)?;
-    let mut trainer = Trainer::new(envs, policy, training.ppo.clone())?;
-    trainer.train(on_update)?;
-    let env_steps = trainer.env_steps();
-    let library = serde_json::to_string(&training.env.library)
-        .map_err(|e| RlError::InvalidConfig(format!("action library: {e}")))?;
-    Ok(Checkpoint {
-        policy: trainer.into_policy(),
-        action_library: library,
-        ppo: Some(training.ppo.clone()),
-        env_steps,
-    })
+    Ok(session.into_checkpoint())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn a_session_saves_its_policy_mid_run_and_the_bytes_load_as_a_selector() {
+        let setups = training_setups().unwrap();
+        assert_eq!(setups.len(), 3);
+        // Two tiny updates: what matters is the stepping and the bytes, not the learning.
+        let mut training = RaceTraining::browser(5, 64);
+        training.ppo.n_steps = 16;
+        training.ppo.minibatch_size = 16;
+        training.ppo.epochs = 1;
+        let mut session = RaceSession::new(&setups, &training).unwrap();
+        assert!(!session.done());
+        let first = session.update().unwrap();
+        assert_eq!((first.update, first.env_steps, session.env_steps()), (1, 32, 32));
+        let bytes = session.checkpoint_bytes().unwrap();
+        let selector = crate::rl::PolicySelector::from_bytes(&bytes, "mid-run").unwrap();
+        assert_eq!(selector.library().len(), training.env.library.len());
+        assert_eq!(Checkpoint::from_bytes_unchecked(&bytes).unwrap().env_steps, 32);
+        session.update().unwrap();
+        assert!(session.done());
+        assert_eq!(session.into_checkpoint().env_steps, 64);
+    }
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn a_session_with_no_envs_is_an_error_naming_the_field() {
+        let mut training = RaceTraining::browser(5, 64);
+        training.envs = 0;
+        let err = RaceSession::new(&training_setups().unwrap(), &training).err().unwrap().to_string();
+        assert!(err.contains("envs is 0"), "{err}");
+    }
 }
