@@ -119,15 +119,7 @@ pub fn run_with(
         .flat_map(|&mode| (0..spec.scenarios).map(move |i| (mode, i)))
         .map(|(mode, i)| scenario(setup, spec, mode, i))
         .collect();
-    let run_one = |sc: &Scenario| -> Result<Outcome, String> {
-        let mut world = match (sc.mode, selector) {
-            (Mode::Rl, Some(selector)) => World::with_selector(Arc::clone(setup), sc, Arc::clone(selector))?,
-            (Mode::Rl, None) => return Err("mode rl needs a policy to select the weights".to_owned()),
-            _ => World::new(Arc::clone(setup), sc)?,
-        };
-        world.run();
-        Ok(Outcome { digest: world.digest(), metrics: world.metrics })
-    };
+    let run_one = |sc: &Scenario| run_scenario(setup, sc, selector);
     let results: Vec<Result<Outcome, String>> = if spec.threads <= 1 {
         jobs.iter().map(run_one).collect()
     } else {
@@ -158,6 +150,23 @@ pub fn run_with(
     };
     let mut outcomes = results.into_iter().collect::<Result<Vec<Outcome>, String>>()?.into_iter();
     Ok(spec.modes.iter().map(|_| outcomes.by_ref().take(spec.scenarios).collect()).collect())
+}
+
+/// Runs one campaign scenario (e.g. from [`scenario`]) to its end; `selector` chooses the
+/// weights in mode `rl` (an error names the mode when it has none). [`run_with`] runs each
+/// scenario this way, so running them one by one gives its outcomes.
+pub fn run_scenario(
+    setup: &Arc<Setup>,
+    sc: &Scenario,
+    selector: Option<&Arc<dyn WeightSelector>>,
+) -> Result<Outcome, String> {
+    let mut world = match (sc.mode, selector) {
+        (Mode::Rl, Some(selector)) => World::with_selector(Arc::clone(setup), sc, Arc::clone(selector))?,
+        (Mode::Rl, None) => return Err("mode rl needs a policy to select the weights".to_owned()),
+        _ => World::new(Arc::clone(setup), sc)?,
+    };
+    world.run();
+    Ok(Outcome { digest: world.digest(), metrics: world.metrics })
 }
 
 /// The table row of one mode's scenario outcomes.

@@ -4,6 +4,7 @@ pub mod campaign;
 mod car;
 pub mod collision;
 mod digest;
+pub mod evaluation;
 mod lap;
 pub mod link;
 mod metrics;
