@@ -7,11 +7,13 @@
 
 mod bench;
 mod driving;
+mod evaluation;
 mod policy;
 mod race;
 mod render;
 mod render_plan;
 mod render_race;
+mod training;
 
 use std::cell::Cell;
 use std::sync::Arc;
