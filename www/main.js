@@ -1,10 +1,12 @@
 // Page shell: loads the wasm module, wires the controls to the Sandbox and exposes test hooks.
 // All text from files or errors goes through textContent, never innerHTML.
-import init, { Sandbox } from './pkg/overtake.js';
+import init, { Sandbox, checkPolicy } from './pkg/overtake.js';
+import { setupEvalPanel } from './eval_panel.js';
 import { setupMetricsPanel } from './metrics_panel.js';
 import { setupPlannerControls } from './planner_controls.js';
 import { SET_COLOURS, setupPolicyPanel } from './policy_panel.js';
 import { setupRaceControls } from './race_controls.js';
+import { setupTrainPanel } from './train_panel.js';
 
 const $ = (id) => document.getElementById(id);
 const errorBox = $('error');
@@ -38,6 +40,10 @@ async function start() {
   await init();
   const sandbox = new Sandbox($('view'));
   let currentFile = null;
+  // What the last successful load was labelled (`tracks/<file>` for a shipped track).
+  let loadedLabel = null;
+  // The RL mode's policy as loaded, for the evaluation worker's rl mode: {bytes, name}.
+  let policySource = null;
   // Set once the race controls exist (the first track loads after them).
   let race = null;
 
@@ -62,6 +68,7 @@ async function start() {
       showError(error.message ?? String(error));
       return false;
     }
+    loadedLabel = label;
     clearError();
     updateInfo();
     race?.trackLoaded();
@@ -152,9 +159,11 @@ async function start() {
       policyPanel.showError(`RL mode unavailable: ${message}`);
       rlOption.disabled = true;
       if ($('mode').value === 'rl') controls.setMode('nr');
+      policySource = null;
       showStatus();
       return { ok: false, error: message };
     }
+    policySource = { bytes: bytes.slice(), name };
     policyPanel.clearError();
     rlOption.disabled = false;
     showStatus();
@@ -183,6 +192,17 @@ async function start() {
   }
   trackSelect.disabled = false;
   await selectTrack(index.tracks[0].file);
+
+  const trainPanel = setupTrainPanel($, { loadPolicy: loadPolicyBytes, checkPolicy });
+  // The evaluation runs on shipped tracks (embedded in the wasm), named by their file's stem.
+  const shippedId = () => {
+    const match = /^tracks\/([A-Za-z0-9_-]+)\.json$/.exec(loadedLabel ?? '');
+    if (!match || !index.tracks.some((t) => t.file === `${match[1]}.json`)) {
+      throw new Error(`track ${loadedLabel ?? '(none)'} is not a shipped track: choose one in the Track list`);
+    }
+    return match[1];
+  };
+  const evalPanel = setupEvalPanel($, { trackId: shippedId, policy: () => policySource });
 
   // Test hooks (used by tests/page): read-only views plus the same actions the controls take.
   window.overtake = {
@@ -247,6 +267,15 @@ async function start() {
     opponentProbe: () => Array.from(sandbox.opponentProbe()),
     // CSS-pixel [x, y, r, ...] of the collision markers as last drawn.
     collisionProbe: () => Array.from(sandbox.collisionProbe()),
+    // Training in the worker: Promise of {updates, env_steps, logs} once `steps` env steps are
+    // done; trainingState() → {state, updates, env_steps, total_steps, setup_ms,
+    // mean_update_ms, error}.
+    train: ({ steps }) => trainPanel.train({ steps }),
+    trainingState: () => trainPanel.state(),
+    // The campaign in the worker on the loaded shipped track: Promise of {rows} (the fields of
+    // `overtake campaign --json`); evaluationState() → {state, done, total, mean_scenario_ms, ...}.
+    evaluate: ({ scenarios, opponent, modes }) => evalPanel.evaluate({ scenarios, opponent, modes }),
+    evaluationState: () => evalPanel.state(),
   };
   $('loading').hidden = true;
   window.__ready = true;
