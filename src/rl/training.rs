@@ -52,7 +52,7 @@ pub const TRAINING_TRACKS: [&str; 3] = ["training_park", "oval", "banked_oval"];
 impl RaceTraining {
     /// The browser's defaults for `total_steps` env steps from `seed`: those of
     /// [`RaceTraining::new`] but 2 environments of 128 steps (256 env steps per update),
-    /// minibatches of 128 and one thread: an update takes 2–2.5 s in a browser Web Worker on a
+    /// minibatches of 128 and one thread: an update takes 1.5–2.5 s in a browser Web Worker on a
     /// 2-core machine, so progress shows every few seconds.
     pub fn browser(seed: u64, total_steps: u64) -> RaceTraining {
         let mut training = RaceTraining::new(seed, total_steps);

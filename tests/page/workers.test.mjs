@@ -95,12 +95,13 @@ test('a campaign in the worker gives the native CLI rows while the race animates
   assert.equal(await hooks(page, 'selectTrack', 'oval.json'), true);
   await page.click('#eval-toggle');
   const before = await raceStep(page);
-  const { rows } = await hooks(page, 'evaluate', { scenarios: 2, opponent: 'raceline', modes: ['nr'] });
+  // RL runs with the page's current policy, the shipped one, which the CLI uses by default.
+  const { rows } = await hooks(page, 'evaluate', { scenarios: 2, opponent: 'raceline', modes: ['nr', 'rl'] });
   const state = await hooks(page, 'evaluationState');
-  assert.deepEqual([state.state, state.done, state.total], ['done', 2, 2]);
+  assert.deepEqual([state.state, state.done, state.total], ['done', 4, 4]);
   assert.ok((await raceStep(page)) > before, 'the race animates during the campaign');
   const cli = JSON.parse(execFileSync(BIN, ['campaign', '--track', 'oval', '--opponent', 'raceline',
-    '--modes', 'nr', '--scenarios', '2', '--json'], { cwd: ROOT, encoding: 'utf8' }));
+    '--modes', 'nr,rl', '--scenarios', '2', '--threads', '1', '--json'], { cwd: ROOT, encoding: 'utf8' }));
   assert.deepEqual(rows, cli.rows, 'page and CLI rows differ');
   for (const field of ['mode', 'scenarios', 'collision_rate', 'mean_overtake_time_s', 'overtakes_per_lap',
     'fallback_steps']) {
@@ -108,8 +109,7 @@ test('a campaign in the worker gives the native CLI rows while the race animates
   }
   const cells = await page.$$eval('#eval-table tbody tr', (trs) => trs.map((tr) =>
     [...tr.children].map((td) => td.textContent)));
-  assert.equal(cells.length, 1);
-  assert.equal(cells[0][0], 'nr');
+  assert.deepEqual(cells.map((c) => c[0]), ['nr', 'rl']);
   assert.equal(cells[0][1], cli.rows[0].collision_rate.toFixed(1));
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#eval-csv')]);
   assert.equal(download.suggestedFilename(), 'overtake-campaign-oval-raceline-2.csv');
@@ -118,7 +118,7 @@ test('a campaign in the worker gives the native CLI rows while the race animates
   assert.equal(csv[0], 'mode,scenarios,collision_rate,mean_overtake_time_s,overtakes_per_lap,fallback_steps');
   assert.equal(csv[1].split(',')[0], 'nr');
   assert.equal(Number(csv[1].split(',')[2]), cli.rows[0].collision_rate);
-  console.log(`evaluate: ${state.mean_scenario_ms.toFixed(0)} ms per scenario (oval, raceline, nr)`);
+  console.log(`evaluate: ${state.mean_scenario_ms.toFixed(0)} ms per scenario (oval, raceline, nr and rl)`);
   await page.screenshot({ path: join(SCREENSHOTS, 'eval-panel.png') });
   assert.deepEqual(errors, []);
   await page.close();
