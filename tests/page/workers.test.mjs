@@ -4,6 +4,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { BIN, ROOT, SCREENSHOTS, openPage, useServerAndBrowser } from './harness.mjs';
 
@@ -86,6 +87,15 @@ test('training runs in a worker while the race animates; its policy can be used;
   const kept = await hooks(page, 'policy');
   assert.deepEqual([kept.name, kept.active, kept.error], [trained.name, true, null]);
   assert.equal(await page.inputValue('#mode'), 'rl');
+  // The downloaded checkpoint is a file the upload takes back.
+  const [saved] = await Promise.all([page.waitForEvent('download'), page.click('#train-download')]);
+  assert.equal(saved.suggestedFilename(), 'overtake-trained-1024-steps.safetensors');
+  const bytes = readFileSync(await saved.path());
+  assert.ok(bytes.length > 1000, `${bytes.length} bytes`);
+  await page.setInputFiles('#train-upload', { name: 'mine.safetensors', mimeType: 'application/octet-stream',
+    buffer: bytes });
+  await until(async () => (await hooks(page, 'policy')).name === 'mine.safetensors', 'the uploaded policy');
+  assert.equal(await page.isHidden('#train-error'), true);
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -113,7 +123,6 @@ test('a campaign in the worker gives the native CLI rows while the race animates
   assert.equal(cells[0][1], cli.rows[0].collision_rate.toFixed(1));
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#eval-csv')]);
   assert.equal(download.suggestedFilename(), 'overtake-campaign-oval-raceline-2.csv');
-  const { readFileSync } = await import('node:fs');
   const csv = readFileSync(await download.path(), 'utf8').trim().split('\n');
   assert.equal(csv[0], 'mode,scenarios,collision_rate,mean_overtake_time_s,overtakes_per_lap,fallback_steps');
   assert.equal(csv[1].split(',')[0], 'nr');
