@@ -88,3 +88,60 @@ impl WebEvaluation {
         serde_json::to_string(&self.evaluation.rows()).unwrap_or_default()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::campaign;
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    const SHIPPED: &[u8] = include_bytes!("../../www/policies/overtake-rl.safetensors");
+
+    fn message(e: JsError) -> String {
+        String::from(js_sys::Error::from(JsValue::from(e)).message())
+    }
+
+    fn new(track: &str, n: f64, opponent: &str, modes: &str, policy: &[u8]) -> Result<WebEvaluation, String> {
+        WebEvaluation::new(track, n, 1.0, opponent, modes, policy, "p.safetensors").map_err(message)
+    }
+
+    #[wasm_bindgen_test]
+    fn bad_input_is_an_error_naming_the_field_and_value() {
+        for (args, expected) in [
+            (
+                ("oval", 0.0, "reactive", "nr", &b""[..]),
+                "scenarios is 0, must be a whole number within 1..=1000",
+            ),
+            (("oval", 2.5, "reactive", "nr", &b""[..]), "scenarios is 2.5"),
+            (("oval", 2.0, "nobody", "nr", &b""[..]), "opponent is `nobody`"),
+            (("oval", 2.0, "reactive", "nr,xx", &b""[..]), "modes entry `xx`"),
+            (("oval", 2.0, "reactive", "", &b""[..]), "modes is empty"),
+            (("oval", 2.0, "reactive", "rl", &b"junk"[..]), "policy p.safetensors: corrupt checkpoint"),
+            (("nowhere", 2.0, "reactive", "nr", &b""[..]), "track `nowhere` is not a shipped track"),
+        ] {
+            let (track, n, opponent, modes, policy) = args;
+            let err = new(track, n, opponent, modes, policy).err().unwrap();
+            assert!(err.starts_with(expected), "{err}");
+        }
+    }
+
+    #[wasm_bindgen_test]
+    fn the_rows_are_the_campaign_rows_as_json() {
+        let mut evaluation = new("oval", 1.0, "raceline", "nr,rl", SHIPPED).unwrap();
+        assert_eq!((evaluation.done(), evaluation.total()), (0, 2));
+        while evaluation.run_next().unwrap() {}
+        let track = shipped::shipped("oval").unwrap().unwrap();
+        let setup = Arc::new(Setup::new("oval", track, PlannerConfig::default()).unwrap());
+        let spec = CampaignSpec {
+            scenarios: 1,
+            seed: 1,
+            opponent: OpponentKind::Raceline,
+            modes: vec![Mode::Nr, Mode::Rl],
+            threads: 1,
+        };
+        let selector: Arc<dyn WeightSelector> = Arc::new(PolicySelector::from_bytes(SHIPPED, "p").unwrap());
+        let outcomes = campaign::run_with(&setup, &spec, Some(&selector)).unwrap();
+        let rows: Vec<_> = spec.modes.iter().zip(&outcomes).map(|(m, o)| campaign::row(m, o)).collect();
+        assert_eq!(evaluation.rows(), serde_json::to_string(&rows).unwrap());
+    }
+}

@@ -75,3 +75,36 @@ pub(crate) fn whole(value: f64, field: &str, lo: u64, hi: u64) -> Result<u64, Js
         Err(JsError::new(&format!("{field} is {value}, must be a whole number within {lo}..={hi}")))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    const SHIPPED: &[u8] = include_bytes!("../../www/policies/overtake-rl.safetensors");
+
+    fn message(e: JsError) -> String {
+        String::from(js_sys::Error::from(JsValue::from(e)).message())
+    }
+
+    #[wasm_bindgen_test]
+    fn bad_steps_and_bad_policy_bytes_are_errors_naming_them() {
+        for steps in [0.0, 1.5, 2e6, f64::NAN] {
+            let err = message(Training::new(steps, 1.0).err().unwrap());
+            assert!(err.starts_with(&format!("steps is {steps}, must be a whole number")), "{err}");
+        }
+        assert!(check_policy(SHIPPED, "shipped").is_ok());
+        let err = message(check_policy(b"not a checkpoint", "bad.safetensors").unwrap_err());
+        assert!(err.starts_with("bad.safetensors: corrupt checkpoint"), "{err}");
+    }
+
+    #[wasm_bindgen_test]
+    fn an_update_logs_json_and_the_checkpoint_passes_the_policy_check() {
+        let mut training = Training::new(256.0, 1.0).unwrap();
+        assert_eq!((training.env_steps(), training.total_steps(), training.done()), (0.0, 256.0, false));
+        let log: crate::rl::UpdateLog = serde_json::from_str(&training.update().unwrap()).unwrap();
+        assert_eq!((log.update, log.env_steps), (1, 256));
+        assert!(training.done());
+        assert!(check_policy(&training.checkpoint().unwrap(), "trained").is_ok());
+    }
+}
