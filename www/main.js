@@ -1,8 +1,9 @@
 // Page shell: loads the wasm module, wires the controls to the Sandbox and exposes test hooks.
 // All text from files or errors goes through textContent, never innerHTML.
-import init, { Sandbox } from './pkg/overtake.js';
+import init, { Sandbox, checkPolicy } from './pkg/overtake.js';
 import { setupCameraControls } from './camera_controls.js';
 import { setupCostPanel } from './cost_panel.js';
+import { setupEvalPanel } from './eval_panel.js';
 import { setupHelp } from './help.js';
 import { setupMetricsPanel } from './metrics_panel.js';
 import { setupPlannerControls } from './planner_controls.js';
@@ -10,6 +11,7 @@ import { SET_COLOURS, setupPolicyPanel } from './policy_panel.js';
 import { setupRaceControls } from './race_controls.js';
 import { setupShare } from './share.js';
 import { setupTimeline } from './timeline.js';
+import { setupTrainPanel } from './train_panel.js';
 
 const $ = (id) => document.getElementById(id);
 const errorBox = $('error');
@@ -43,6 +45,10 @@ async function start() {
   await init();
   const sandbox = new Sandbox($('view'));
   let currentFile = null;
+  // What the last successful load was labelled (`tracks/<file>` for a shipped track).
+  let loadedLabel = null;
+  // The RL mode's policy as loaded, for the evaluation worker's rl mode: {bytes, name}.
+  let policySource = null;
   // Set once the race controls exist (the first track loads after them).
   let race = null;
   // Set once the track index is read (sharing keeps the address in step with the race).
@@ -69,6 +75,7 @@ async function start() {
       showError(error.message ?? String(error));
       return false;
     }
+    loadedLabel = label;
     clearError();
     updateInfo();
     race?.trackLoaded();
@@ -173,9 +180,11 @@ async function start() {
       policyPanel.showError(`RL mode unavailable: ${message}`);
       rlOption.disabled = true;
       if ($('mode').value === 'rl') controls.setMode('nr');
+      policySource = null;
       showStatus();
       return { ok: false, error: message };
     }
+    policySource = { bytes: bytes.slice(), name };
     policyPanel.clearError();
     rlOption.disabled = false;
     showStatus();
@@ -292,6 +301,16 @@ async function start() {
     }
   }
   share.note();
+  const trainPanel = setupTrainPanel($, { loadPolicy: loadPolicyBytes, checkPolicy });
+  // The evaluation runs on shipped tracks (embedded in the wasm), named by their file's stem.
+  const shippedId = () => {
+    const match = /^tracks\/([A-Za-z0-9_-]+)\.json$/.exec(loadedLabel ?? '');
+    if (!match || !index.tracks.some((t) => t.file === `${match[1]}.json`)) {
+      throw new Error(`track ${loadedLabel ?? '(none)'} is not a shipped track: choose one in the Track list`);
+    }
+    return match[1];
+  };
+  const evalPanel = setupEvalPanel($, { trackId: shippedId, policy: () => policySource });
 
   // Test hooks (used by tests/page): read-only views plus the same actions the controls take.
   window.overtake = {
@@ -383,6 +402,15 @@ async function start() {
     plotsArea: () => timeline.plotsArea(),
     // CSS-pixel [x, y] of the ego as last drawn (live, or at the replayed step).
     egoProbe: () => Array.from(sandbox.egoProbe()),
+    // Training in the worker: Promise of {updates, env_steps, logs} once `steps` env steps are
+    // done; trainingState() → {state, updates, env_steps, total_steps, setup_ms,
+    // mean_update_ms, error}.
+    train: ({ steps }) => trainPanel.train({ steps }),
+    trainingState: () => trainPanel.state(),
+    // The campaign in the worker on the loaded shipped track: Promise of {rows} (the fields of
+    // `overtake campaign --json`); evaluationState() → {state, done, total, mean_scenario_ms, ...}.
+    evaluate: ({ scenarios, opponent, modes }) => evalPanel.evaluate({ scenarios, opponent, modes }),
+    evaluationState: () => evalPanel.state(),
   };
   $('loading').hidden = true;
   window.__ready = true;

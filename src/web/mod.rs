@@ -10,6 +10,7 @@ mod bench;
 mod camera;
 mod compare;
 mod driving;
+mod evaluation;
 mod export;
 mod policy;
 mod race;
@@ -20,6 +21,7 @@ mod render_race;
 mod render_replay;
 mod scrub;
 mod share;
+mod training;
 
 use std::cell::Cell;
 use std::sync::Arc;
