@@ -378,6 +378,16 @@ async function start() {
     pageLink: (withStep = true) => share.address(withStep ? sandbox.raceState()?.step ?? null : null),
     // The help overlay: whether it is open.
     helpOpen: () => help.isOpen(),
+    // Benchmark (scripts/bench-page): wall ms of each of `count` redraws of the current frame.
+    renderTimes: (count) => {
+      const times = [];
+      for (let i = 0; i < count; i += 1) {
+        const t0 = performance.now();
+        render();
+        times.push(performance.now() - t0);
+      }
+      return times;
+    },
     // The view's zoom and pan: [zoom, pan_x, pan_y] (CSS px); back to the fitted view.
     camera: () => Array.from(sandbox.camera()),
     resetCamera: () => {
