@@ -275,6 +275,8 @@ async function start() {
     race,
     banner: { show: showError, clear: clearError },
     policyId: () => (sandbox.policyState()?.name === POLICY_PATH ? 'shipped' : 'local'),
+    compare: () => sandbox.compareMetrics()?.mode ?? '',
+    setCompare,
     view: {
       follow: () => follow.checked,
       infeasible: () => showInfeasible.checked,

@@ -3,11 +3,13 @@
 // after `&` are the page's view and time cursor, validated here. "Copy link" puts the address
 // on the clipboard; back / forward (and an edited hash) reopen the link they lead to.
 
-/** The page options a link may carry: toggles are 0 or 1, `at` is a step count, `hide` a list
- * of control groups (a classroom link), `policy` an id. */
+/** The page options a link may carry: toggles are 0 or 1, `at` is a step count, `compare` the
+ * ghost's mode, `hide` a list of control groups (a classroom link), `policy` an id. */
 const TOGGLES = ['follow', 'infeasible', 'raceline'];
 /** Largest time cursor a link may ask for, steps (about 2 h of racing); larger is clamped. */
 export const MAX_AT_STEPS = 20000;
+/** The ghost modes a link may carry (`&compare=ag`); a custom ghost's weights are not in it. */
+export const COMPARE_MODES = ['nr', 'ag', 'cd', 'rl'];
 /** The control groups a classroom link may hide (`&hide=mode,scenario`). */
 export const HIDEABLE = ['track', 'mode', 'compare', 'scenario'];
 /** The policy id a link records in mode RL: the shipped file, or one only this browser has. */
@@ -21,8 +23,8 @@ export function splitPageLink(text) {
 }
 
 /**
- * The page options in `text` (`follow=1&at=120`) as `{follow, infeasible, raceline, at, hide,
- * policy}` (absent keys absent). Throws on an unknown key, a repeated one or a bad value, with a
+ * The page options in `text` (`follow=1&at=120`) as `{follow, infeasible, raceline, at,
+ * compare, hide, policy}` (absent keys absent). Throws on an unknown key, a repeated one or a bad value, with a
  * message naming the option; `at` above the limit is clamped to it.
  */
 export function parseOptions(text) {
@@ -42,6 +44,11 @@ export function parseOptions(text) {
         throw new Error(`link option \`at\`: \`${shown}\` must be a whole number of steps, 0 to ${MAX_AT_STEPS}`);
       }
       options.at = Math.min(Number(value), MAX_AT_STEPS);
+    } else if (key === 'compare') {
+      if (!COMPARE_MODES.includes(value)) {
+        throw new Error(`link option \`compare\`: \`${shown}\` must be one of ${COMPARE_MODES.join(', ')}`);
+      }
+      options.compare = value;
     } else if (key === 'hide') {
       const groups = value === '' ? [] : value.split(',');
       const bad = groups.find((g) => !HIDEABLE.includes(g));
@@ -53,7 +60,7 @@ export function parseOptions(text) {
       if (!/^[a-z]{1,16}$/.test(value)) throw new Error(`link option \`policy\`: \`${shown}\` is not a policy id`);
       options.policy = value;
     } else {
-      throw new Error(`link option \`${key.slice(0, 24)}\` is unknown (known: ${[...TOGGLES, 'at', 'hide', 'policy'].join(', ')})`);
+      throw new Error(`link option \`${key.slice(0, 24)}\` is unknown (known: ${[...TOGGLES, 'at', 'compare', 'hide', 'policy'].join(', ')})`);
     }
   }
   return options;
@@ -66,7 +73,8 @@ const withoutMode = (link) => link.replace(/;mode=[^;]*/, '');
  * Wires sharing. `page` gives what it acts on: `sandbox`, `$`, `Sandbox` (for the static link
  * decoder), `tracks` (the index entries), `selectTrack(file)`, `view` (`{follow, infeasible,
  * raceline, hidden}` getters and `set(options)`), `controls` (`showMode(name)`), `race` (the race
- * controls), `policyId()` and `banner` (`{show, clear}`). Returns `{open(text), address(at),
+ * controls), `compare()` / `setCompare(name)` (the ghost's mode, '' off), `policyId()` and
+ * `banner` (`{show, clear}`). Returns `{open(text), address(at),
  * note()}`: `note()` after every step or rebuild keeps the address in step with the race.
  */
 export function setupShare(page) {
@@ -82,6 +90,8 @@ export function setupShare(page) {
     if (!link) return '';
     const v = page.view;
     const parts = [link, `follow=${+v.follow()}`, `infeasible=${+v.infeasible()}`, `raceline=${+v.raceline()}`];
+    const ghost = page.compare();
+    if (COMPARE_MODES.includes(ghost)) parts.push(`compare=${ghost}`);
     const hidden = v.hidden();
     if (hidden.length > 0) parts.push(`hide=${hidden.join(',')}`);
     if (sandbox.policyState()?.active) parts.push(`policy=${page.policyId()}`);
@@ -121,6 +131,8 @@ export function setupShare(page) {
       page.controls.showMode(mode);
       page.view.set(options);
       page.race.trackLoaded();
+      // The ghost as the link has it (none when it names none), caught up before `at`.
+      if (!page.setCompare(options.compare ?? '')) throw new Error(`link option \`compare\`: the ghost could not be built`);
       if (options.policy !== undefined && mode === 'rl' && options.policy !== page.policyId()) {
         banner.show(`This link was made with policy "${options.policy}"; it replays with the policy loaded here.`);
       }

@@ -29,6 +29,8 @@ test('page options parse strictly, name what is wrong and clamp the time cursor'
   assert.throws(() => parseOptions('follow=2'), /link option `follow`: `2` must be 0 or 1/);
   assert.throws(() => parseOptions('at=-3'), /link option `at`: `-3` must be a whole number/);
   assert.throws(() => parseOptions('zoom=3'), /link option `zoom` is unknown/);
+  assert.equal(parseOptions('compare=ag').compare, 'ag');
+  assert.throws(() => parseOptions('compare=custom'), /link option `compare`: `custom` must be one of nr, ag, cd, rl/);
   assert.throws(() => parseOptions('at=1&at=2'), /`at` is given twice/);
   assert.throws(() => parseOptions('policy=<b>'), /`policy`: `<b>` is not a policy id/);
 });
@@ -38,15 +40,17 @@ test('a copied link replays the same race in a fresh page and natively', async (
   await page.evaluate(() => window.overtake.pause());
   await page.evaluate(() => window.overtake.setMode('ag'));
   await page.evaluate(() => window.overtake.setScenario({ kind: 'raceline', gap: 45, offset: 1.5, seed: 7 }));
+  assert.equal(await page.evaluate(() => window.overtake.setCompare('cd')), true);
   for (let k = 0; k < 25; k += 1) await page.evaluate(() => window.overtake.stepOnce());
   const here = await state(page);
+  const ghostHere = await page.evaluate(() => window.overtake.compareMetrics());
   assert.equal(here.step, 25);
   await page.evaluate(() => window.overtake.setFollow(false));
   await page.click('#copy-link');
   await page.waitForFunction(() => document.getElementById('copy-feedback').textContent !== '');
   const address = await page.evaluate(() => location.href);
   assert.equal(address, await page.evaluate(() => window.overtake.pageLink()));
-  assert.match(address, /#v1\.t=yas_marina;.*mode=ag;opp=raceline,45,1\.5,-;.*&follow=0&infeasible=0&raceline=1&at=25$/);
+  assert.match(address, /#v1\.t=yas_marina;.*mode=ag;opp=raceline,45,1\.5,-;.*&follow=0&infeasible=0&raceline=1&compare=cd&at=25$/);
   assert.match(await page.textContent('[data-metric="digest"]'), new RegExp(`^${here.digest}$`));
 
   const fresh = await openPage(env.context, address);
@@ -55,6 +59,9 @@ test('a copied link replays the same race in a fresh page and natively', async (
   assert.equal(there.digest, here.digest, 'the fresh page shows the same race');
   assert.equal(await fresh.page.inputValue('#mode'), 'ag');
   assert.equal(await fresh.page.isChecked('#follow'), false);
+  const ghostThere = await fresh.page.evaluate(() => window.overtake.compareMetrics());
+  assert.equal(ghostThere.mode, 'cd');
+  assert.equal(ghostThere.digest, ghostHere.digest, 'the ghost replays too');
   assert.equal(await errorText(fresh.page), null);
   await fresh.page.screenshot({ path: join(SCREENSHOTS, 'share-opened-link.png') });
   const run = await fresh.page.evaluate(() => window.overtake.runToEnd());
