@@ -4,6 +4,7 @@
 // as CSV. The rows equal `overtake campaign --track <id> --opponent <kind> --modes <modes>
 // --scenarios <N> --seed 1 --json`'s.
 import { download } from './download.js';
+import { errorSlot } from './error_slot.js';
 
 /** The CLI's default campaign seed. */
 const SEED = 1;
@@ -41,14 +42,7 @@ export function setupEvalPanel($, { trackId, policy }) {
   let current = null;
   let last = null;
 
-  const showError = (message) => {
-    el.error.textContent = message;
-    el.error.hidden = false;
-  };
-  const clearError = () => {
-    el.error.textContent = '';
-    el.error.hidden = true;
-  };
+  const { show: showError, clear: clearError } = errorSlot(el.error);
 
   const state = () => ({
     state: current?.state ?? 'idle',

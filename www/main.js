@@ -3,6 +3,7 @@
 import init, { Sandbox, checkPolicy } from './pkg/overtake.js';
 import { setupCameraControls } from './camera_controls.js';
 import { setupCostPanel } from './cost_panel.js';
+import { download } from './download.js';
 import { setupEvalPanel } from './eval_panel.js';
 import { setupHelp } from './help.js';
 import { setupMetricsPanel } from './metrics_panel.js';
@@ -201,18 +202,10 @@ async function start() {
   }
   if (loaded.ok) controls.setMode('rl');
   // Data out: the trace so far, named after the track and the run's digest.
-  const download = (name, text, type) => {
-    const url = URL.createObjectURL(new Blob([text], { type }));
-    const a = document.createElement('a');
-    a.href = url;
-    a.download = name;
-    a.click();
-    setTimeout(() => URL.revokeObjectURL(url), 1000);
-  };
   const traceName = (ext) => `overtake-${sandbox.trackId()}-${sandbox.raceState()?.digest ?? 'none'}.${ext}`;
-  $('export-csv').addEventListener('click', () => download(traceName('csv'), sandbox.traceCsv(), 'text/csv'));
+  $('export-csv').addEventListener('click', () => download(sandbox.traceCsv(), traceName('csv'), 'text/csv'));
   $('export-json').addEventListener('click', () =>
-    download(traceName('json'), sandbox.traceJson(), 'application/json'),
+    download(sandbox.traceJson(), traceName('json'), 'application/json'),
   );
   // Compare: a ghost ego in another mode on the same scenario, from the start to this step.
   const compareSelect = $('compare');

@@ -4,6 +4,7 @@
 // uploaded file. Text goes in through textContent only.
 import { drawCurves } from './curves.js';
 import { download } from './download.js';
+import { errorSlot } from './error_slot.js';
 
 /** Seed of the page's training runs: the CLI's default, so `overtake train` can repeat one. */
 const SEED = 1;
@@ -25,14 +26,7 @@ export function setupTrainPanel($, { loadPolicy, checkPolicy }) {
   let nextId = 0;
   const pending = new Map();
 
-  const showError = (message) => {
-    el.error.textContent = message;
-    el.error.hidden = false;
-  };
-  const clearError = () => {
-    el.error.textContent = '';
-    el.error.hidden = true;
-  };
+  const { show: showError, clear: clearError } = errorSlot(el.error);
   const say = (message) => {
     el.message.textContent = message;
   };

@@ -107,7 +107,17 @@ pub(super) fn trace_loop<'a>(
     view: &ViewTransform,
     points: impl IntoIterator<Item = &'a DVec2>,
 ) {
-    for (i, &p) in points.into_iter().enumerate() {
+    trace_path(ctx, view, points.into_iter().copied());
+    ctx.close_path();
+}
+
+/// Adds the open polyline through `points` (world metres) to the current path.
+pub(super) fn trace_path(
+    ctx: &CanvasRenderingContext2d,
+    view: &ViewTransform,
+    points: impl IntoIterator<Item = DVec2>,
+) {
+    for (i, p) in points.into_iter().enumerate() {
         let q = view.to_px(p);
         if i == 0 {
             ctx.move_to(q.x, q.y);
@@ -115,7 +125,6 @@ pub(super) fn trace_loop<'a>(
             ctx.line_to(q.x, q.y);
         }
     }
-    ctx.close_path();
 }
 
 /// Colour of a speed `t` in [0, 1] of the legend's range, as `rgb()` text.

@@ -28,15 +28,11 @@ pub fn ghost(ctx: &CanvasRenderingContext2d, world: &World, fraction: f64, view:
         ctx.set_stroke_style_str(GHOST_FILL);
         ctx.set_line_width(2.5 * dpr);
         ctx.begin_path();
-        for k in 0..=30 {
+        let points = (0..=30).map(|k| {
             let state = plan.state_at(setup.config.horizon_s * f64::from(k) / 30.0);
-            let q = view.to_px(line.to_cartesian(Frenet { s: state.s, n: state.n }));
-            if k == 0 {
-                ctx.move_to(q.x, q.y);
-            } else {
-                ctx.line_to(q.x, q.y);
-            }
-        }
+            line.to_cartesian(Frenet { s: state.s, n: state.n })
+        });
+        super::render::trace_path(ctx, view, points);
         ctx.stroke();
         let _ = ctx.set_line_dash(&js_sys::Array::new());
     }

@@ -79,14 +79,9 @@ pub fn predictions(ctx: &CanvasRenderingContext2d, race: &Race, view: &ViewTrans
     for car in opponents(race) {
         let prediction = car.prediction(&times, setup.prediction, &setup.ego_reference);
         ctx.begin_path();
-        for (k, (&s, &n)) in prediction.s.iter().zip(&prediction.n).enumerate() {
-            let q = view.to_px(line.to_cartesian(Frenet { s, n }));
-            if k == 0 {
-                ctx.move_to(q.x, q.y);
-            } else {
-                ctx.line_to(q.x, q.y);
-            }
-        }
+        let points =
+            prediction.s.iter().zip(&prediction.n).map(|(&s, &n)| line.to_cartesian(Frenet { s, n }));
+        super::render::trace_path(ctx, view, points);
         ctx.stroke();
     }
     let _ = ctx.set_line_dash(&js_sys::Array::new());

@@ -52,13 +52,6 @@ pub fn footprint(setup: &Setup, car: &CarFrame) -> Footprint {
 /// Strokes the recorded `points` (m) as one open path.
 fn polyline(ctx: &CanvasRenderingContext2d, points: &[[f32; 2]], view: &ViewTransform) {
     ctx.begin_path();
-    for (k, &p) in points.iter().enumerate() {
-        let q = view.to_px(point(p));
-        if k == 0 {
-            ctx.move_to(q.x, q.y);
-        } else {
-            ctx.line_to(q.x, q.y);
-        }
-    }
+    super::render::trace_path(ctx, view, points.iter().map(|&p| point(p)));
     ctx.stroke();
 }
