@@ -7,7 +7,7 @@
 //! buffers live in a [`Workspace`] made once per plan, so no group allocates.
 //!
 //! Within a station the candidates are lanes of fixed-size arrays ([`super::lanes`]): every
-//! stage is a straight loop over 16 lanes that vectorises, the checks become per-lane codes
+//! stage is a straight loop over [`LANES`] lanes that vectorises, the checks become per-lane codes
 //! after the arithmetic, and failed lanes stop accumulating. Measured: about 1.85x faster in
 //! Node wasm (simd128), unchanged natively, where the scalar loop already overlapped well.
 

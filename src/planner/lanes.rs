@@ -9,8 +9,11 @@ use super::evaluate::Station;
 use crate::dynamics::MIN_LOAD_FACTOR;
 use crate::vehicle::{G_MPS2, Vehicle};
 
-/// Lateral candidates evaluated together (a group has 15 or 16; more are split).
-pub const LANES: usize = 16;
+/// Lateral candidates evaluated together; a group's 15 to 17 are split into chunks of this many.
+/// Eight beat sixteen by 8 to 10 % natively and in Node wasm (fewer values live per stage, so
+/// fewer spills), and four was slower again (session 4, alternating runs); the lanes do the same
+/// operations whatever the width, so results are bit-identical.
+pub const LANES: usize = 8;
 
 /// One value per lane.
 pub type Lanes = [f64; LANES];
