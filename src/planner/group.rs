@@ -93,16 +93,23 @@ fn wrapped_gap(ds: f64, lap: f64) -> f64 {
     }
 }
 
+/// What every group of one plan is evaluated against.
+pub struct PlanInputs<'a> {
+    /// The reference line.
+    pub reference: &'a ReferenceLine,
+    /// The planning car.
+    pub vehicle: &'a Vehicle,
+    /// Times of the trajectory points from the plan's start, s.
+    pub times: &'a [f64],
+    /// The opponents' predictions at those times.
+    pub opponents: &'a [Prediction],
+    /// The cost terms' scalings.
+    pub scales: &'a CostScales,
+}
+
 /// Everything about the group that does not depend on the lateral candidate, into `ws`.
-fn prepare(
-    ws: &mut Workspace,
-    reference: &ReferenceLine,
-    vehicle: &Vehicle,
-    times: &[f64],
-    group: &Group,
-    opponents: &[Prediction],
-    scales: &CostScales,
-) {
+fn prepare(ws: &mut Workspace, inputs: &PlanInputs, group: &Group) {
+    let PlanInputs { reference, vehicle, times, opponents, scales } = *inputs;
     let horizon = times[times.len() - 1];
     let dt = horizon / (times.len() - 1) as f64;
     let lap = reference.length();
@@ -150,57 +157,28 @@ fn prepare(
 /// chosen at run time (the binary still runs on any x86_64). Enabling AVX2 does not enable FMA
 /// and Rust never contracts a multiply and an add on its own, so both versions do the same IEEE
 /// operations and give bit-identical results (wasm32 and other targets use the portable one).
-#[allow(clippy::too_many_arguments)] // the plan's inputs, passed through unchanged
-pub fn evaluate(
-    ws: &mut Workspace,
-    reference: &ReferenceLine,
-    vehicle: &Vehicle,
-    times: &[f64],
-    group: &Group,
-    opponents: &[Prediction],
-    scales: &CostScales,
-    out: &mut Candidates,
-) {
+pub fn evaluate(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, out: &mut Candidates) {
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor supports AVX2, as just detected.
-        return unsafe { evaluate_avx2(ws, reference, vehicle, times, group, opponents, scales, out) };
+        return unsafe { evaluate_avx2(ws, inputs, group, out) };
     }
-    evaluate_portable(ws, reference, vehicle, times, group, opponents, scales, out)
+    evaluate_portable(ws, inputs, group, out)
 }
 
 /// [`evaluate`] compiled with AVX2; callable only where the processor has it.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)] // as evaluate
-fn evaluate_avx2(
-    ws: &mut Workspace,
-    reference: &ReferenceLine,
-    vehicle: &Vehicle,
-    times: &[f64],
-    group: &Group,
-    opponents: &[Prediction],
-    scales: &CostScales,
-    out: &mut Candidates,
-) {
-    evaluate_portable(ws, reference, vehicle, times, group, opponents, scales, out)
+fn evaluate_avx2(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, out: &mut Candidates) {
+    evaluate_portable(ws, inputs, group, out)
 }
 
 /// [`evaluate`] for the processor's baseline features; always inlined, so [`evaluate_avx2`]
 /// compiles its own copy with AVX2.
-#[allow(clippy::too_many_arguments)] // as evaluate
 #[inline(always)]
-fn evaluate_portable(
-    ws: &mut Workspace,
-    reference: &ReferenceLine,
-    vehicle: &Vehicle,
-    times: &[f64],
-    group: &Group,
-    opponents: &[Prediction],
-    scales: &CostScales,
-    out: &mut Candidates,
-) {
-    prepare(ws, reference, vehicle, times, group, opponents, scales);
+fn evaluate_portable(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, out: &mut Candidates) {
+    let PlanInputs { vehicle, times, opponents, scales, .. } = *inputs;
+    prepare(ws, inputs, group);
     let horizon = times[times.len() - 1];
     let count = opponents.len();
     ws.n.resize(times.len(), [0.0; LANES]);

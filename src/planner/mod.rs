@@ -300,17 +300,9 @@ pub fn plan_continuing(
     };
     let scales = config.costs;
     let mut workspace = group::Workspace::new(vehicle);
+    let inputs = group::PlanInputs { reference, vehicle, times: &times, opponents, scales: &scales };
     for group in &ends {
-        group::evaluate(
-            &mut workspace,
-            reference,
-            vehicle,
-            &times,
-            group,
-            opponents,
-            &scales,
-            &mut candidates,
-        );
+        group::evaluate(&mut workspace, &inputs, group, &mut candidates);
     }
     candidates.count = candidates.lon.len();
     for c in 0..candidates.count {
