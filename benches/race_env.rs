@@ -7,21 +7,15 @@ mod bench {
     use std::sync::Arc;
 
     use criterion::{Criterion, Throughput};
-    use overtake::planner::PlannerConfig;
     use overtake::rl::Env;
     use overtake::rl::race_env::{RaceEnv, RaceEnvConfig};
+    use overtake::rl::training::training_setups;
     use overtake::sim::Setup;
-    use overtake::track::shipped;
 
     /// Steps per measured batch on each thread.
     const BATCH: usize = 20;
 
-    fn env(seed: u64) -> RaceEnv {
-        let setups = ["training_park", "oval", "banked_oval"].map(|id| {
-            Arc::new(
-                Setup::new(id, shipped::shipped(id).unwrap().unwrap(), PlannerConfig::default()).unwrap(),
-            )
-        });
+    fn env(setups: &[Arc<Setup>], seed: u64) -> RaceEnv {
         let mut env = RaceEnv::new(setups.to_vec(), RaceEnvConfig::default()).unwrap();
         env.reset(seed);
         env
@@ -45,11 +39,14 @@ mod bench {
         let mut group = c.benchmark_group("race env");
         group.sample_size(20);
         group.throughput(Throughput::Elements(BATCH as u64));
-        let mut one = env(1);
+        // The setups (raceline and reference lines) once, shared by every env.
+        let setups = training_setups().unwrap();
+        let mut one = env(&setups, 1);
         let mut seed = 1;
         group.bench_function("steps, 1 env on 1 core", |b| b.iter(|| run(&mut one, &mut seed)));
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let mut envs: Vec<(RaceEnv, u64)> = (0..cores as u64).map(|i| (env(100 * i), 100 * i)).collect();
+        let mut envs: Vec<(RaceEnv, u64)> =
+            (0..cores as u64).map(|i| (env(&setups, 100 * i), 100 * i)).collect();
         group.throughput(Throughput::Elements((BATCH * cores) as u64));
         group.bench_function(format!("steps, {cores} envs on {cores} cores"), |b| {
             b.iter(|| {

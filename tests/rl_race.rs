@@ -93,10 +93,6 @@ fn a_short_training_run_lowers_its_loss_and_repeats_whatever_the_thread_count() 
     // Four epochs over each rollout: the last one's loss is clearly below the first one's.
     for l in &logs {
         let (first, last) = (l.loss_first_epoch, l.loss_last_epoch);
-        #[cfg(target_arch = "wasm32")]
-        wasm_bindgen_test::console_log!("update {}: loss {first} -> {last}", l.update);
-        #[cfg(not(target_arch = "wasm32"))]
-        println!("update {}: loss {first} -> {last}", l.update);
         assert!(last < first - 0.05 * first.abs().max(0.1), "update {}: loss {first} -> {last}", l.update);
     }
     training.ppo.threads = 2;

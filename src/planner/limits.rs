@@ -43,11 +43,12 @@ impl Table {
         let (lo, hi) = x
             .iter()
             .fold((x[0], x[0]), |(lo, hi), &v| (if v < lo { v } else { lo }, if v > hi { v } else { hi }));
-        // False if any lane is NaN, which then takes the per-lane path as before.
-        let spanned = x.iter().fold(true, |all, &v| all & (lo <= v) & (v <= hi));
+        // False if any lane is NaN (which fails every compare), which then takes the per-lane path.
+        let no_nan = x.iter().fold(true, |all, &v| all & (lo <= v) & (v <= hi));
         let below = |v: f64| self.0[1..].iter().map(|r| usize::from(r[0] <= v)).sum::<usize>();
-        let (x0, y0, slope) = if spanned && below(lo) == below(hi) {
-            let [rx, ry, rs] = self.0[below(lo)];
+        let row = below(lo);
+        let (x0, y0, slope) = if no_nan && row == below(hi) {
+            let [rx, ry, rs] = self.0[row];
             ([rx; LANES], [ry; LANES], [rs; LANES])
         } else {
             let [rx, ry, rs] = self.0[0];

@@ -131,6 +131,12 @@ impl FrenetState {
     pub fn speed_on_straight(&self) -> f64 {
         libm::hypot(self.s_dot, self.n_dot)
     }
+
+    /// Ground speed where the reference line has curvature `kappa` (1/m): √(((1 − κn)ṡ)² + ṅ²),
+    /// m/s.
+    pub fn speed(&self, kappa: f64) -> f64 {
+        libm::hypot((1.0 - kappa * self.n) * self.s_dot, self.n_dot)
+    }
 }
 
 /// The five hard checks, in the order they are tested at each point.

@@ -79,14 +79,21 @@ impl Checkpoint {
     /// field and both values, unreadable bytes give [`RlError::Corrupt`].
     pub fn from_bytes(bytes: &[u8], spec: &ObsSpec, actions: usize) -> Result<Checkpoint, RlError> {
         let c = Checkpoint::from_bytes_unchecked(bytes)?;
-        let s = c.policy.spec();
+        c.check(spec, actions)?;
+        Ok(c)
+    }
+
+    /// Whether the checkpoint's policy reads observations of `spec` and has `actions` actions;
+    /// the error names the first field that differs.
+    pub fn check(&self, spec: &ObsSpec, actions: usize) -> Result<(), RlError> {
+        let s = self.policy.spec();
         let fields = [
             ("obs_spec.version", spec.version as usize, s.version as usize),
             ("obs_spec.ego", spec.ego, s.ego),
             ("obs_spec.opponent", spec.opponent, s.opponent),
             ("obs_spec.track_channels", spec.track_channels, s.track_channels),
             ("obs_spec.track_points", spec.track_points, s.track_points),
-            ("actions", actions, c.policy.actions()),
+            ("actions", actions, self.policy.actions()),
         ];
         for (field, expected, found) in fields {
             if expected != found {
@@ -97,7 +104,7 @@ impl Checkpoint {
                 });
             }
         }
-        Ok(c)
+        Ok(())
     }
 
     /// Reads a checkpoint whatever its spec and action count (e.g. to inspect it).

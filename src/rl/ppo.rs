@@ -235,7 +235,7 @@ impl<E: Env> Trainer<E> {
         // Mean total loss of each epoch's minibatches: the first epoch sees the rollout's
         // policy, the last one the policy after fitting it, so the fall between them shows
         // that the update learns from its batch.
-        let mut epoch_loss = Vec::with_capacity(c.epochs);
+        let (mut first_loss, mut last_loss) = (None, 0.0f32);
         let mut order: Vec<usize> = (0..batch).collect();
         let obs_flat: Vec<f32> = segments.iter().flat_map(|s| s.obs.iter().copied()).collect();
         for _ in 0..c.epochs {
@@ -284,7 +284,8 @@ impl<E: Env> Trainer<E> {
                 }
                 n_mb += 1;
             }
-            epoch_loss.push((epoch_sum / epoch_mb.max(1) as f64) as f32);
+            last_loss = (epoch_sum / epoch_mb.max(1) as f64) as f32;
+            first_loss.get_or_insert(last_loss);
         }
         self.policy.refresh()?;
 
@@ -314,8 +315,8 @@ impl<E: Env> Trainer<E> {
             entropy: m(2),
             approx_kl: m(3),
             clip_fraction: m(4),
-            loss_first_epoch: epoch_loss.first().copied().unwrap_or(0.0),
-            loss_last_epoch: epoch_loss.last().copied().unwrap_or(0.0),
+            loss_first_epoch: first_loss.unwrap_or(0.0),
+            loss_last_epoch: last_loss,
             learning_rate: lr,
             wall_s: now_s() - self.start_s,
         })

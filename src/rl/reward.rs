@@ -155,7 +155,7 @@ pub fn reward(
     let ego = &world.ego().state;
     let reference = &world.setup().ego_reference;
     let kappa = reference.line().at(ego.s).kappa;
-    let v = libm::hypot((1.0 - kappa * ego.n) * ego.s_dot, ego.n_dot);
+    let v = ego.speed(kappa);
     let v_target = reference.profile().v_at(ego.s);
     let mut terms = RewardTerms {
         progress: config.progress * (world.ego_progress_m() - before.progress_m) / PROGRESS_SCALE_M,

@@ -26,9 +26,11 @@ impl PolicySelector {
     /// the observation spec must be this build's racing one, and the stored action library must
     /// list one weight set per action.
     pub fn from_bytes(bytes: &[u8], name: &str) -> Result<PolicySelector, RlError> {
-        let unchecked = Checkpoint::from_bytes_unchecked(bytes)?;
-        let actions = unchecked.policy.actions();
-        let checkpoint = Checkpoint::from_bytes(bytes, &RACE_SPEC, actions)?;
+        // The action count comes from the checkpoint itself (the library is checked against
+        // it below); only the observation spec must be this build's.
+        let checkpoint = Checkpoint::from_bytes_unchecked(bytes)?;
+        let actions = checkpoint.policy.actions();
+        checkpoint.check(&RACE_SPEC, actions)?;
         let library: Vec<Action> = serde_json::from_str(&checkpoint.action_library).map_err(|e| {
             RlError::Corrupt(format!("action_library is not a list of named weight sets: {e}"))
         })?;

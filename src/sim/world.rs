@@ -501,7 +501,7 @@ impl World {
                     x: print.centre.x,
                     y: print.centre.y,
                     heading: libm::atan2(print.forward.y, print.forward.x),
-                    v: libm::hypot((1.0 - kappa * st.n) * st.s_dot, st.n_dot),
+                    v: st.speed(kappa),
                     a: st.s_ddot,
                     mode: mode_name(&car.weights),
                     terms,

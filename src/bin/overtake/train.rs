@@ -15,8 +15,6 @@ use crate::inputs;
 const SPEC: Spec =
     Spec { options: &["track", "steps", "envs", "seed", "threads", "out", "log"], flags: &["json"] };
 
-/// The project's own tracks, unseen by evaluation on the real circuits.
-pub const TRAINING_TRACKS: &str = "training_park,oval,banked_oval";
 /// Default environment steps: the shipped policy's run, 16.5 minutes on a 2-core machine.
 const DEFAULT_STEPS: u64 = 300_000;
 /// Most environment steps accepted.
@@ -42,7 +40,10 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let seed: u64 = parsed.parse_or("seed", 1, "a whole number")?;
     let mut setups = Vec::new();
     let mut ids = Vec::new();
-    for value in parsed.value("track").unwrap_or(TRAINING_TRACKS).split(',') {
+    // By default the project's own tracks (`rl::training::TRAINING_TRACKS`); the real circuits
+    // stay unseen by evaluation.
+    let default = overtake::rl::training::TRAINING_TRACKS.join(",");
+    for value in parsed.value("track").unwrap_or(&default).split(',') {
         let (id, track) = inputs::track_by_path_or_id(value.trim(), "train")?;
         setups.push(inputs::setup(&id, track, "train")?);
         ids.push(id);
