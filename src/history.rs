@@ -165,6 +165,9 @@ pub struct History {
     frames: VecDeque<Frame>,
     /// The recorded step shown instead of the live one (None: live).
     cursor: Option<usize>,
+    /// Sum of the kept frames' sizes, bytes, kept up to date by `record` (the page reads it
+    /// every step).
+    bytes: usize,
 }
 
 impl History {
@@ -175,11 +178,12 @@ impl History {
         self.cursor = None;
         let frame = Frame::of(world);
         while self.frames.back().is_some_and(|f| f.step >= frame.step) {
-            self.frames.pop_back();
+            self.bytes -= self.frames.pop_back().map_or(0, |f| f.approx_bytes());
         }
+        self.bytes += frame.approx_bytes();
         self.frames.push_back(frame);
         if self.frames.len() > MAX_FRAMES {
-            self.frames.pop_front();
+            self.bytes -= self.frames.pop_front().map_or(0, |f| f.approx_bytes());
         }
     }
 
@@ -239,7 +243,7 @@ impl History {
 
     /// Total size of the kept frames, bytes.
     pub fn approx_bytes(&self) -> usize {
-        self.frames.iter().map(Frame::approx_bytes).sum()
+        self.bytes
     }
 }
 
@@ -342,6 +346,6 @@ mod tests {
         assert_eq!(history.series(0).len(), MAX_FRAMES * SERIES_STRIDE);
         let bytes = history.approx_bytes();
         assert!(bytes < 8 << 20, "{bytes} bytes for {MAX_FRAMES} frames");
-        println!("{MAX_FRAMES} frames: {bytes} bytes");
+        assert_eq!(bytes, history.frames.iter().map(Frame::approx_bytes).sum::<usize>(), "running total");
     }
 }

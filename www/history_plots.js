@@ -5,13 +5,10 @@
 // follow the page's theme (read from CSS at each draw). Labels are drawn text, never HTML.
 
 import { SET_COLOURS } from './policy_panel.js';
+import { MIN_PLOT_SPAN_S, STEP_S } from './race_timing.js';
 
 /** Values per step of `Sandbox.historySeries`: time, n_ego, n_opp, gap, v_ego, v_opp, set. */
 export const STRIDE = 7;
-/** Simulated time per race step, s. */
-const STEP_S = 0.35;
-/** The time axis spans at least this much, s, so the first steps are not stretched wide. */
-const MIN_SPAN_S = 30;
 /** Left gutter for the row labels, CSS px. */
 const GUTTER_CSS_PX = 38;
 /** Margins around the plots and between rows, CSS px. */
@@ -54,10 +51,10 @@ export function setupHistoryPlots(box, canvas, onPick) {
     return { x, y, width, height, rows };
   };
 
-  /** Time span of the x axis, s: from the oldest kept step, at least MIN_SPAN_S wide. */
+  /** Time span of the x axis, s: from the oldest kept step, at least MIN_PLOT_SPAN_S wide. */
   const span = (info) => {
     const t0 = info.first * STEP_S;
-    return { t0, width: Math.max(MIN_SPAN_S, (info.last - info.first) * STEP_S) };
+    return { t0, width: Math.max(MIN_PLOT_SPAN_S, (info.last - info.first) * STEP_S) };
   };
 
   const xOf = (a, s, t) => a.x + (a.width * (t - s.t0)) / s.width;

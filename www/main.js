@@ -268,7 +268,7 @@ async function start() {
     race,
     banner: { show: showError, clear: clearError },
     policyId: () => (sandbox.policyState()?.name === POLICY_PATH ? 'shipped' : 'local'),
-    compare: () => sandbox.compareMetrics()?.mode ?? '',
+    compare: () => sandbox.compareMode(),
     setCompare,
     view: {
       follow: () => follow.checked,

@@ -3,12 +3,11 @@
 // and colour per set). Also where a policy that could not be loaded says why. Text goes in
 // through textContent only (set names come from the checkpoint file).
 
+import { errorSlot } from './error_slot.js';
+import { MIN_PLOT_SPAN_S, STEP_S } from './race_timing.js';
+
 /** Row colours, in library order (NR blue, AG red, CD green, then more for larger libraries). */
 export const SET_COLOURS = ['#2563eb', '#dc2626', '#16a34a', '#9333ea', '#d97706', '#0891b2'];
-/** Simulated time per race step, s. */
-const STEP_S = 0.35;
-/** The plot shows at least this much time, s, so the first steps are not one wide block. */
-const MIN_SPAN_S = 30;
 /** Left gutter for the row labels, CSS px. */
 const GUTTER_CSS_PX = 26;
 /** Plot margins (top, right, bottom), CSS px. */
@@ -74,7 +73,7 @@ export function setupPolicyPanel(box) {
     if (rows === 0) return;
     const area = plotArea();
     const rowHeight = area.height / rows;
-    const span = Math.max(MIN_SPAN_S, history.length * STEP_S);
+    const span = Math.max(MIN_PLOT_SPAN_S, history.length * STEP_S);
     const xAt = (step) => area.x + (area.width * step * STEP_S) / span;
     ctx.font = `${10 * dpr}px system-ui, sans-serif`;
     ctx.textBaseline = 'middle';
@@ -118,16 +117,6 @@ export function setupPolicyPanel(box) {
     drawPlot(library, history ?? []);
   };
 
-  return {
-    update,
-    showError: (message) => {
-      errorBox.textContent = message;
-      errorBox.hidden = false;
-    },
-    clearError: () => {
-      errorBox.textContent = '';
-      errorBox.hidden = true;
-    },
-    plotArea,
-  };
+  const error = errorSlot(errorBox);
+  return { update, showError: error.show, clearError: error.clear, plotArea };
 }

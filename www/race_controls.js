@@ -3,8 +3,8 @@
 // (1×, 4×, as fast as possible), reset, and run-to-end in chunks. Text goes through
 // textContent only.
 
-/** Simulated time per race step, s (the planner's fixed step). */
-const STEP_S = 0.35;
+import { STEP_S } from './race_timing.js';
+
 /** Longest a frame may spend stepping at "as fast as possible", ms: keeps ~60 frames/s. */
 const MAX_FRAME_MS = 12;
 /** Longest a run-to-end chunk steps before yielding to the page, ms. */
@@ -104,22 +104,32 @@ export function setupRaceControls(sandbox, render, $, onStep, banner) {
     render(0);
   };
 
-  /** Runs the current scenario from its start to its end in chunks, so the page keeps
-   * drawing and answering, and leaves the final state on screen (paused). */
+  /** Steps the race `count` more steps (Infinity: to its end) in chunks, so the page keeps
+   * drawing and answering; rejects naming `what` if the race is rebuilt meanwhile. */
+  const stepInChunks = async (count, what) => {
+    const mine = generation;
+    let left = count;
+    while (left > 0 && !over()) {
+      const start = performance.now();
+      while (left > 0 && performance.now() - start < CHUNK_MS) {
+        left -= 1;
+        if (sandbox.stepRace(1)) break;
+      }
+      onStep();
+      render(0);
+      await new Promise((resolve) => setTimeout(resolve, 0));
+      if (generation !== mine) throw new Error(`${what} interrupted: the race was rebuilt`);
+    }
+  };
+
+  /** Runs the current scenario from its start to its end, and leaves the final state on screen
+   * (paused). */
   let running = null;
   const runChunks = async () => {
     if (!sandbox.raceState()) throw new Error(`no race on this track: ${sandbox.racelineProblem()}`);
     setPlaying(false);
     reset();
-    const mine = generation;
-    while (!over()) {
-      const start = performance.now();
-      while (!sandbox.stepRace(1) && performance.now() - start < CHUNK_MS);
-      onStep();
-      render(0);
-      await new Promise((resolve) => setTimeout(resolve, 0));
-      if (generation !== mine) throw new Error('run to end interrupted: the race was rebuilt');
-    }
+    await stepInChunks(Infinity, 'run to end');
     const state = sandbox.raceState();
     const metrics = sandbox.raceMetrics();
     return { ...state, collision: metrics.collision, overtakes: metrics.overtakes, metrics };
@@ -134,21 +144,12 @@ export function setupRaceControls(sandbox, render, $, onStep, banner) {
     return running;
   };
 
-  /** Steps the race, paused, until step `target` (or its end) in chunks that keep the page
-   * drawing; resolves to the race state there. */
+  /** Steps the race, paused, until step `target` (or its end); resolves to the race state there. */
   const runTo = async (target) => {
     setPlaying(false);
-    const mine = generation;
     busy = true;
     try {
-      while (!over() && sandbox.raceState().step < target) {
-        const start = performance.now();
-        while (sandbox.raceState().step < target && !sandbox.stepRace(1) && performance.now() - start < CHUNK_MS);
-        onStep();
-        render(0);
-        await new Promise((resolve) => setTimeout(resolve, 0));
-        if (generation !== mine) throw new Error('run interrupted: the race was rebuilt');
-      }
+      await stepInChunks(target - sandbox.raceState().step, 'run');
     } finally {
       busy = false;
     }

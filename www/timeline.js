@@ -4,6 +4,7 @@
 // Play resumes from the live end. Text goes through textContent only.
 
 import { STRIDE, setupHistoryPlots } from './history_plots.js';
+import { STEP_S } from './race_timing.js';
 
 /**
  * Wires the scrub bar and the plots to `sandbox`. `render(fraction)` redraws the race view;
@@ -42,7 +43,7 @@ export function setupTimeline(sandbox, $, render, clock) {
     for (const v of sandbox.historySeries(from)) data.push(v);
   };
 
-  const seconds = (step) => `${(step * 0.35).toFixed(2)} s`;
+  const seconds = (step) => `${(step * STEP_S).toFixed(2)} s`;
 
   /** Shows the history's range and cursor in the bar and redraws the plots. */
   const show = (h) => {

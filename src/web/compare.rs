@@ -85,6 +85,13 @@ impl Sandbox {
         Ok(())
     }
 
+    /// The ghost's mode name (`nr`, `ag`, `cd`, `rl`, `custom`), "" when off: cheaper than
+    /// [`Sandbox::compare_metrics`] for a caller that wants only the mode (the page's link).
+    #[wasm_bindgen(js_name = compareMode)]
+    pub fn compare_mode(&self) -> String {
+        self.race().and_then(|r| r.ghost.as_ref()).map_or_else(String::new, |g| g.mode.name().to_owned())
+    }
+
     /// The ghost ego's metrics (the fields of `raceMetrics`, plus `mode`); null when off.
     #[wasm_bindgen(js_name = compareMetrics)]
     pub fn compare_metrics(&self) -> JsValue {

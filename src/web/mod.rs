@@ -138,8 +138,9 @@ impl Sandbox {
         let setup =
             Setup::new(&shipped::id_from_path(file), track.clone(), PlannerConfig::default()).map(Arc::new);
         let raceline = setup.as_ref().map(|s| raceline_view(&track, &self.vehicle, s.ego_reference.line()));
+        // Race::new keeps the policy only in mode rl.
         let (mode, policy) =
-            if self.rl { (Mode::Rl, self.policy.clone()) } else { (race::mode_of(self.weights), None) };
+            (if self.rl { Mode::Rl } else { race::mode_of(self.weights) }, self.policy.clone());
         let mut race = match &setup {
             Ok(setup) => Some(Race::paper(Arc::clone(setup), mode, policy).map_err(|e| JsError::new(&e))?),
             Err(_) => None,
