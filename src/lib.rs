@@ -8,6 +8,7 @@ pub mod dynamics;
 pub mod geometry;
 pub mod history;
 pub mod planner;
+pub mod results;
 pub mod rl;
 pub mod rng;
 pub mod sim;

@@ -3,7 +3,6 @@
 //! in parallel, with results that do not depend on the thread count.
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use serde::Serialize;
 
@@ -119,35 +118,8 @@ pub fn run_with(
         .flat_map(|&mode| (0..spec.scenarios).map(move |i| (mode, i)))
         .map(|(mode, i)| scenario(setup, spec, mode, i))
         .collect();
-    let run_one = |sc: &Scenario| run_scenario(setup, sc, selector);
-    let results: Vec<Result<Outcome, String>> = if spec.threads <= 1 {
-        jobs.iter().map(run_one).collect()
-    } else {
-        // Workers take the next job from a shared counter and return (index, result); the
-        // results are put back in job order, so the thread count cannot change them.
-        let next = AtomicUsize::new(0);
-        let mut indexed: Vec<(usize, Result<Outcome, String>)> = std::thread::scope(|scope| {
-            let workers: Vec<_> = (0..spec.threads)
-                .map(|_| {
-                    scope.spawn(|| {
-                        let mut done = Vec::new();
-                        loop {
-                            let i = next.fetch_add(1, Ordering::Relaxed);
-                            let Some(job) = jobs.get(i) else { break };
-                            done.push((i, run_one(job)));
-                        }
-                        done
-                    })
-                })
-                .collect();
-            workers.into_iter().flat_map(|w| w.join().unwrap_or_default()).collect()
-        });
-        indexed.sort_by_key(|(i, _)| *i);
-        if indexed.len() != jobs.len() {
-            return Err("campaign: a worker thread stopped early".to_owned());
-        }
-        indexed.into_iter().map(|(_, r)| r).collect()
-    };
+    let results = super::pool::map_in_order(&jobs, spec.threads, |sc| run_scenario(setup, sc, selector))
+        .map_err(|e| format!("campaign: {e}"))?;
     let mut outcomes = results.into_iter().collect::<Result<Vec<Outcome>, String>>()?.into_iter();
     Ok(spec.modes.iter().map(|_| outcomes.by_ref().take(spec.scenarios).collect()).collect())
 }
@@ -217,8 +189,8 @@ pub fn table(opponent: OpponentKind, rows: &[Row]) -> String {
     out
 }
 
-/// The paper's name of a mode.
-fn mode_label(name: &str) -> &str {
+/// The paper's name of a mode (`nr` → Nominal Racing); other names unchanged.
+pub fn mode_label(name: &str) -> &str {
     match name {
         "nr" => "Nominal Racing",
         "ag" => "Aggressive",

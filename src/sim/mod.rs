@@ -8,9 +8,11 @@ pub mod evaluation;
 mod lap;
 pub mod link;
 mod metrics;
+pub mod pool;
 pub mod scenario;
 mod selector;
 mod setup;
+pub mod shard;
 pub mod trace;
 mod world;
 pub mod zone;
@@ -23,6 +25,7 @@ pub use metrics::Metrics;
 pub use scenario::{EgoStart, Mode, OpponentKind, OpponentStart, Scenario};
 pub use selector::WeightSelector;
 pub use setup::{OPPONENT_ACCELERATION_SHARE, Setup};
+pub use shard::Shard;
 pub use world::{
     End, Event, EventKind, MAX_STEPS, MAX_SUB_STEP_S, OVERTAKE_AHEAD_M, RESPAWN_AHEAD_M, RESPAWN_GAP_RANGE_M,
     RESPAWN_OFFSET_RANGE_M, World,

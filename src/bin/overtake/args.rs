@@ -41,13 +41,29 @@ impl Parsed {
     }
 }
 
-/// Parses `args` (after the subcommand name) against `spec`.
+/// Parses `args` (after the subcommand name) against `spec`; any argument that is not an
+/// option is an error.
 pub fn parse(command: &str, args: &[String], spec: &Spec) -> Result<Parsed, String> {
+    let (parsed, positional) = parse_with_positional(command, args, spec)?;
+    match positional.first() {
+        Some(arg) => Err(format!("{command}: unexpected argument `{arg}`")),
+        None => Ok(parsed),
+    }
+}
+
+/// As [`parse`], also returning the arguments that are not options (e.g. `merge`'s files), in order.
+pub fn parse_with_positional(
+    command: &str,
+    args: &[String],
+    spec: &Spec,
+) -> Result<(Parsed, Vec<String>), String> {
     let mut parsed = Parsed::default();
+    let mut positional = Vec::new();
     let mut iter = args.iter();
     while let Some(arg) = iter.next() {
         let Some(name) = arg.strip_prefix("--") else {
-            return Err(format!("{command}: unexpected argument `{arg}`"));
+            positional.push(arg.clone());
+            continue;
         };
         let (name, inline) = match name.split_once('=') {
             Some((n, v)) => (n, Some(v.to_owned())),
@@ -70,5 +86,5 @@ pub fn parse(command: &str, args: &[String], spec: &Spec) -> Result<Parsed, Stri
             return Err(format!("{command}: unknown option `--{name}`"));
         }
     }
-    Ok(parsed)
+    Ok((parsed, positional))
 }

@@ -43,28 +43,9 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     }
     let track = match parsed.value("track") {
         Some(_) => inputs::track(&parsed, "bench planner")?,
-        None => Track::parse("tracks/yas_marina.json", include_str!("../../../tracks/yas_marina.json"))
-            .map_err(|e| Failure::runtime(e.to_string()))?,
+        None => default_track()?,
     };
-    let vehicle = Vehicle::ego_preset();
-    let reference = ReferenceLine::for_track(&track, &vehicle).map_err(Failure::usage)?;
-    let (ego, prediction) = fixture::one_opponent_ahead(&reference, &vehicle, &config);
-    let mut micros = Vec::with_capacity(runs);
-    let mut feasible = 0;
-    for _ in 0..runs {
-        let started = Instant::now();
-        let plan = planner::plan(
-            &reference,
-            &vehicle,
-            &config,
-            &ego,
-            std::slice::from_ref(&prediction),
-            &WeightSet::NR,
-        );
-        micros.push(started.elapsed().as_secs_f64() * 1e6);
-        feasible = plan.feasible();
-    }
-    micros.sort_by(f64::total_cmp);
+    let (micros, feasible) = time_cycles(&track, &config, runs)?;
     let median = micros[runs / 2];
     let candidates = config.candidates();
     if parsed.flag("json") {
@@ -88,4 +69,35 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         );
     }
     Ok(())
+}
+
+/// Times `runs` planning cycles of `config` on `track` (ego on the raceline, one slower opponent
+/// ahead): the cycle times in µs, sorted, and the feasible candidates of the last cycle.
+pub fn time_cycles(track: &Track, config: &PlannerConfig, runs: usize) -> Result<(Vec<f64>, usize), Failure> {
+    let vehicle = Vehicle::ego_preset();
+    let reference = ReferenceLine::for_track(track, &vehicle).map_err(Failure::usage)?;
+    let (ego, prediction) = fixture::one_opponent_ahead(&reference, &vehicle, config);
+    let mut micros = Vec::with_capacity(runs);
+    let mut feasible = 0;
+    for _ in 0..runs.max(1) {
+        let started = Instant::now();
+        let plan = planner::plan(
+            &reference,
+            &vehicle,
+            config,
+            &ego,
+            std::slice::from_ref(&prediction),
+            &WeightSet::NR,
+        );
+        micros.push(started.elapsed().as_secs_f64() * 1e6);
+        feasible = plan.feasible();
+    }
+    micros.sort_by(f64::total_cmp);
+    Ok((micros, feasible))
+}
+
+/// The bench's default track: the shipped Yas Marina.
+pub fn default_track() -> Result<Track, Failure> {
+    Track::parse("tracks/yas_marina.json", include_str!("../../../tracks/yas_marina.json"))
+        .map_err(|e| Failure::runtime(e.to_string()))
 }

@@ -1,28 +1,30 @@
 //! `overtake campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd[,rl]
 //! [--policy FILE.safetensors] [--scenarios N] [--seed N] [--threads N] [--json]`: the paper's
 //! Table I for one track and opponent kind; `rl` runs the trained policy of `--policy` (default:
-//! the shipped one).
+//! the shipped one). With `--shard K/N [--out FILE.json]` it runs every N-th scenario from the
+//! K-th and writes a part file for `overtake merge`.
 
+use std::collections::BTreeMap;
 use std::time::Instant;
 
+use overtake::results::{self, Block, PART_FORMAT, PART_VERSION, Part, Plan, Work};
+use overtake::sim::Shard;
 use overtake::sim::campaign::{self, CampaignSpec, DEFAULT_SCENARIOS};
 
 use crate::args::{self, Spec};
 use crate::failure::Failure;
-use crate::inputs;
+use crate::output::MAX_SCENARIOS;
+use crate::{inputs, output};
 
 const SPEC: Spec = Spec {
-    options: &["track", "opponent", "modes", "policy", "scenarios", "seed", "threads"],
+    options: &["track", "opponent", "modes", "policy", "scenarios", "seed", "threads", "shard", "out"],
     flags: &["json"],
 };
-
-/// Most scenarios per mode accepted (a typo like 2600000 would otherwise run for days).
-const MAX_SCENARIOS: usize = 100_000;
 
 /// Runs `overtake campaign` with the arguments after the subcommand name.
 pub fn main(argv: &[String]) -> Result<(), Failure> {
     let parsed = args::parse("campaign", argv, &SPEC)?;
-    let track = parsed.value("track").ok_or("campaign: --track FILE|ID is required")?;
+    let track_arg = parsed.value("track").ok_or("campaign: --track FILE|ID is required")?;
     let opponent = inputs::opponent_kind(
         parsed.value("opponent").ok_or("campaign: --opponent raceline|reactive is required")?,
         "campaign",
@@ -42,10 +44,10 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "campaign: --scenarios {scenarios} must be within 1..={MAX_SCENARIOS}"
         )));
     }
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let threads: usize = parsed.parse_or("threads", cores, "a whole number")?;
-    if !(1..=256).contains(&threads) {
-        return Err(Failure::usage(format!("campaign: --threads {threads} must be within 1..=256")));
+    let threads = output::threads(&parsed, "campaign")?;
+    let shard = parsed.value("shard").map(Shard::parse).transpose().map_err(|e| format!("campaign: {e}"))?;
+    if shard.is_none() && parsed.value("out").is_some() {
+        return Err(Failure::usage("campaign: --out FILE goes with --shard K/N (it names the part file)"));
     }
     let spec = CampaignSpec {
         scenarios,
@@ -54,17 +56,68 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         modes,
         threads,
     };
-    let (id, track) = inputs::track_by_path_or_id(track, "campaign")?;
+    let (id, track) = inputs::track_by_path_or_id(track_arg, "campaign")?;
     let name = track.name().to_owned();
     let setup = inputs::setup(&id, track, "campaign")?;
     let started = Instant::now();
-    let selector = match (parsed.value("policy"), spec.modes.contains(&overtake::sim::Mode::Rl)) {
-        (path, true) => Some(inputs::policy(path, "campaign")?),
-        (Some(_), false) => {
-            return Err(Failure::usage("campaign: --policy is used only with mode rl in --modes"));
+    let (selector, policy_hash) =
+        match (parsed.value("policy"), spec.modes.contains(&overtake::sim::Mode::Rl)) {
+            (path, true) => {
+                let (bytes, name) = inputs::policy_bytes(path, "campaign")?;
+                (Some(inputs::selector(&bytes, name, "campaign")?), Some(inputs::hash_bytes(&bytes)))
+            }
+            (Some(_), false) => {
+                return Err(Failure::usage("campaign: --policy is used only with mode rl in --modes"));
+            }
+            (None, false) => (None, None),
+        };
+    if let Some(shard) = shard {
+        let mut inputs_map = BTreeMap::from([(id.clone(), track_identity(track_arg)?)]);
+        if let Some(hash) = policy_hash {
+            inputs_map.insert("policy".to_owned(), hash);
         }
-        (None, false) => None,
-    };
+        let plan = Plan {
+            command: "campaign".to_owned(),
+            blocks: vec![Block {
+                name: "campaign".to_owned(),
+                track: id.clone(),
+                work: Work::Campaign {
+                    opponent: opponent.name().to_owned(),
+                    modes: spec.modes.iter().map(|m| m.name().to_owned()).collect(),
+                    scenarios,
+                    seed: spec.seed,
+                },
+            }],
+            inputs: inputs_map,
+            options: BTreeMap::new(),
+            distance_m: None,
+        };
+        let setups = BTreeMap::from([(id.clone(), setup)]);
+        let records = results::run(&plan, &setups, selector.as_ref(), shard, threads)
+            .map_err(|e| Failure::runtime(format!("campaign: {e}")))?;
+        let wall_s = started.elapsed().as_secs_f64();
+        let part = Part {
+            format: PART_FORMAT.to_owned(),
+            version: PART_VERSION,
+            plan,
+            shard,
+            records,
+            runtime: None,
+            wall_s,
+            threads,
+        };
+        match parsed.value("out") {
+            Some(out) => {
+                output::write(out, &part.to_json(), "campaign")?;
+                println!(
+                    "campaign: shard {shard}: {} scenarios in {wall_s:.1} s, wrote {out}",
+                    part.records.len()
+                );
+            }
+            None => println!("{}", part.to_json()),
+        }
+        return Ok(());
+    }
     let metrics = campaign::run_with(&setup, &spec, selector.as_ref())
         .map_err(|e| Failure::runtime(format!("campaign: {e}")))?;
     let wall_s = started.elapsed().as_secs_f64();
@@ -86,4 +139,15 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         println!("wall time {wall_s:.1} s on {threads} threads");
     }
     Ok(())
+}
+
+/// The identity of the track argument in a part file: the hash of the file, or the shipped id.
+fn track_identity(value: &str) -> Result<String, Failure> {
+    if std::path::Path::new(value).exists() {
+        let bytes =
+            std::fs::read(value).map_err(|e| Failure::usage(format!("campaign: --track {value}: {e}")))?;
+        Ok(inputs::hash_bytes(&bytes))
+    } else {
+        Ok(format!("shipped {value}"))
+    }
 }

@@ -112,20 +112,41 @@ pub fn opponent_kind(name: &str, command: &str) -> Result<OpponentKind, Failure>
 /// mode `rl` replays here exactly as on the page.
 pub const SHIPPED_POLICY: &[u8] = include_bytes!("../../../www/policies/overtake-rl.safetensors");
 
+/// The checkpoint bytes of `path` (default: the shipped policy) and the name to show for them.
+pub fn policy_bytes<'a>(path: Option<&'a str>, command: &str) -> Result<(Vec<u8>, &'a str), Failure> {
+    match path {
+        Some(path) => Ok((
+            std::fs::read(path).map_err(|e| Failure::usage(format!("{command}: --policy {path}: {e}")))?,
+            path,
+        )),
+        None => Ok((SHIPPED_POLICY.to_vec(), "www/policies/overtake-rl.safetensors")),
+    }
+}
+
+/// The policy in checkpoint `bytes` (shown as `name` in errors) as a weight selector.
+pub fn selector(
+    bytes: &[u8],
+    name: &str,
+    command: &str,
+) -> Result<std::sync::Arc<dyn overtake::sim::WeightSelector>, Failure> {
+    let selector = overtake::rl::PolicySelector::from_bytes(bytes, name)
+        .map_err(|e| Failure::usage(format!("{command}: --policy {name}: {e}")))?;
+    Ok(std::sync::Arc::new(selector))
+}
+
 /// The trained policy in the checkpoint file `path` (default: the shipped one) as a weight
 /// selector; errors name the file.
 pub fn policy(
     path: Option<&str>,
     command: &str,
 ) -> Result<std::sync::Arc<dyn overtake::sim::WeightSelector>, Failure> {
-    let (bytes, name) = match path {
-        Some(path) => (
-            std::fs::read(path).map_err(|e| Failure::usage(format!("{command}: --policy {path}: {e}")))?,
-            path,
-        ),
-        None => (SHIPPED_POLICY.to_vec(), "www/policies/overtake-rl.safetensors"),
-    };
-    let selector = overtake::rl::PolicySelector::from_bytes(&bytes, name)
-        .map_err(|e| Failure::usage(format!("{command}: --policy {name}: {e}")))?;
-    Ok(std::sync::Arc::new(selector))
+    let (bytes, name) = policy_bytes(path, command)?;
+    selector(&bytes, name, command)
+}
+
+/// FNV-1a 64 of `bytes` as 16 hex digits: the identity of an input file in results.
+pub fn hash_bytes(bytes: &[u8]) -> String {
+    let mut digest = overtake::sim::Digest::new();
+    digest.write(bytes);
+    digest.hex()
 }

@@ -9,6 +9,8 @@ mod bench;
 #[cfg(not(target_arch = "wasm32"))]
 mod campaign_cmd;
 #[cfg(not(target_arch = "wasm32"))]
+mod circuits;
+#[cfg(not(target_arch = "wasm32"))]
 mod failure;
 #[cfg(not(target_arch = "wasm32"))]
 mod inputs;
@@ -17,9 +19,17 @@ mod lap;
 #[cfg(not(target_arch = "wasm32"))]
 mod lap_time;
 #[cfg(not(target_arch = "wasm32"))]
+mod merge;
+#[cfg(not(target_arch = "wasm32"))]
+mod output;
+#[cfg(not(target_arch = "wasm32"))]
 mod raceline_cmd;
 #[cfg(not(target_arch = "wasm32"))]
+mod reproduce;
+#[cfg(not(target_arch = "wasm32"))]
 mod run;
+#[cfg(not(target_arch = "wasm32"))]
+mod runtime;
 #[cfg(not(target_arch = "wasm32"))]
 mod serve;
 #[cfg(not(target_arch = "wasm32"))]
@@ -43,8 +53,12 @@ commands:
       [--distance M] [--no-respawn]) [--track FILE] [--trace FILE.csv|FILE.json] [--json]
                                                 run one scenario; print its metrics, link and digest
   campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd[,rl] [--policy FILE]
-      [--scenarios N] [--seed N] [--threads N] [--json]
+      [--scenarios N] [--seed N] [--threads N] [--shard K/N [--out PART.json]] [--json]
                                                 the paper's Table I for one track and opponent kind
+  reproduce --tracks DIR [--quick] [--out FILE.md] [--shard K/N] [--threads N] [--policy FILE]
+      [--scenarios N] [--distance M] [--wasm-timings FILE] [--json]
+                                                the paper's Tables I-III, runtime and a sweep of DIR
+  merge PARTS... [--out FILE.md] [--json]       combine the part files of --shard runs
   train [--track FILE|ID,...] [--steps N] [--envs N] [--seed N] [--threads N] --out FILE.safetensors
       [--log FILE.jsonl] [--json]              train the RL behaviour selector with PPO
   raceline --track FILE [--vehicle FILE] --out FILE.json
@@ -67,6 +81,8 @@ fn main() {
         "raceline" => raceline_cmd::main(rest),
         "run" => run::main(rest),
         "campaign" => campaign_cmd::main(rest),
+        "reproduce" => reproduce::main(rest),
+        "merge" => merge::main(rest),
         "train" => train::main(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
