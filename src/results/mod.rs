@@ -18,5 +18,5 @@ pub use part::{Merged, PART_FORMAT, PART_VERSION, Part, merge};
 pub use plan::{Block, Job, Plan, Work};
 pub use record::Record;
 pub use reproduce::{ReproduceCounts, reproduce_plan};
-pub use run::run;
+pub use run::{run, run_with_progress};
 pub use runtime::{PlannerTiming, PolicyTiming, Runtime};

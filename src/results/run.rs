@@ -2,6 +2,7 @@
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::{Plan, Record};
 use crate::sim::campaign::run_scenario;
@@ -18,6 +19,19 @@ pub fn run(
     shard: Shard,
     threads: usize,
 ) -> Result<Vec<Record>, String> {
+    run_with_progress(plan, setups, selector, shard, threads, &|_, _| {})
+}
+
+/// As [`run`], calling `progress(done, total)` after each job (from the worker that ran it), so a
+/// long run can say how far it is.
+pub fn run_with_progress(
+    plan: &Plan,
+    setups: &BTreeMap<String, Arc<Setup>>,
+    selector: Option<&Arc<dyn WeightSelector>>,
+    shard: Shard,
+    threads: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<Record>, String> {
     plan.validate()?;
     for b in &plan.blocks {
         if !setups.contains_key(&b.track) {
@@ -26,10 +40,13 @@ pub fn run(
     }
     let jobs: Vec<(usize, super::Job)> =
         plan.jobs().into_iter().enumerate().filter(|(i, _)| shard.owns(*i)).collect();
+    let done = AtomicUsize::new(0);
     let results = map_in_order(&jobs, threads, |(i, job)| {
         let setup = &setups[&plan.blocks[job.block].track];
         let scenario = plan.scenario(setup, job);
-        run_scenario(setup, &scenario, selector).map(|outcome| Record::new(*i, &outcome)).map_err(|e| {
+        let result = run_scenario(setup, &scenario, selector);
+        progress(done.fetch_add(1, Ordering::Relaxed) + 1, jobs.len());
+        result.map(|outcome| Record::new(*i, &outcome)).map_err(|e| {
             format!(
                 "{} job {i} ({} scenario {}): {e}",
                 plan.blocks[job.block].name,

@@ -81,7 +81,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let started = Instant::now();
     let setups = setups(circuits, threads)?;
     let shard_or_all = shard.unwrap_or(Shard::ALL);
-    let records = results::run(&plan, &setups, Some(&selector), shard_or_all, threads)
+    let report = progress_reporter(started, shard_or_all);
+    let records = results::run_with_progress(&plan, &setups, Some(&selector), shard_or_all, threads, &report)
         .map_err(|e| Failure::runtime(format!("reproduce: {e}")))?;
     // Timing is one machine's property: shard 0 measures it, the others leave it out.
     let runtime = if shard_or_all.index == 0 {
@@ -110,6 +111,20 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     }
     let merged = Merged::single(plan, &records, runtime, wall_s, threads);
     output::reproduce(&merged, parsed.value("out"), parsed.flag("json"), "reproduce")
+}
+
+/// A progress line on stderr every 5 % of the jobs (a full run takes tens of minutes).
+fn progress_reporter(started: Instant, shard: Shard) -> impl Fn(usize, usize) + Sync {
+    move |done, total| {
+        let step = (total / 20).max(1);
+        if done % step == 0 || done == total {
+            let min = started.elapsed().as_secs_f64() / 60.0;
+            eprintln!(
+                "reproduce: shard {shard}: {done}/{total} jobs ({:.0} %) after {min:.1} min",
+                100.0 * done as f64 / total as f64
+            );
+        }
+    }
 }
 
 /// The setup of every circuit (the raceline of a CSV track is optimised here), in parallel.
