@@ -5,12 +5,18 @@ mod car;
 pub mod collision;
 mod digest;
 pub mod evaluation;
+pub mod finite;
 mod lap;
 pub mod link;
 mod metrics;
+// Worker threads and panic catching: native only, like the soak that needs them.
+#[cfg(not(target_arch = "wasm32"))]
+mod parallel;
 pub mod scenario;
 mod selector;
 mod setup;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod soak;
 pub mod trace;
 mod world;
 pub mod zone;

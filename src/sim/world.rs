@@ -81,7 +81,7 @@ pub enum End {
     Distance,
     /// Two cars touched.
     Collision,
-    /// [`MAX_STEPS`] passed.
+    /// The step limit passed ([`MAX_STEPS`] unless [`World::set_step_limit`] changed it).
     StepLimit,
 }
 
@@ -125,6 +125,8 @@ pub struct World {
     /// The caller plans the ego before each step ([`World::driven`]).
     driven: bool,
     ego_planned: bool,
+    /// Steps after which the scenario ends ([`End::StepLimit`]).
+    step_limit: usize,
 }
 
 impl World {
@@ -192,6 +194,7 @@ impl World {
             selector,
             driven,
             ego_planned: false,
+            step_limit: MAX_STEPS,
             setup,
         };
         for (i, o) in scenario.opponents.iter().enumerate() {
@@ -245,6 +248,18 @@ impl World {
         self.distance_m
     }
 
+    /// Ends the scenario after `steps` steps instead of [`MAX_STEPS`] (at least 1): a run of
+    /// several laps needs more than one lap's allowance. Not part of the scenario, so links and
+    /// digests of every scenario that keeps the default are unchanged.
+    pub fn set_step_limit(&mut self, steps: usize) {
+        self.step_limit = steps.max(1);
+    }
+
+    /// The step after which the scenario ends.
+    pub fn step_limit(&self) -> usize {
+        self.step_limit
+    }
+
     /// Uses `weights` for the ego from now on and plans its current step again (in a
     /// [`World::driven`] world: the caller's action for the coming step).
     pub fn set_ego_weights(&mut self, weights: WeightSet) {
@@ -287,7 +302,7 @@ impl World {
             self.end = Some(End::Collision);
         } else if self.metrics.lap_time_s.is_some() {
             self.end = Some(End::Distance);
-        } else if self.step >= MAX_STEPS {
+        } else if self.step >= self.step_limit {
             self.end = Some(End::StepLimit);
         }
         if self.end.is_none() {

@@ -23,6 +23,8 @@ mod run;
 #[cfg(not(target_arch = "wasm32"))]
 mod serve;
 #[cfg(not(target_arch = "wasm32"))]
+mod soak;
+#[cfg(not(target_arch = "wasm32"))]
 mod train;
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -49,6 +51,9 @@ commands:
       [--log FILE.jsonl] [--json]              train the RL behaviour selector with PPO
   raceline --track FILE [--vehicle FILE] --out FILE.json
                                                 optimise the raceline, write a track file caching it
+  soak --tracks DIR [--laps N] [--threads N] [--json]
+                                                every track in DIR x nr,ag,cd,rl, alone and with a
+                                                reactive opponent: no panic, every state finite
   help                                          this text";
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -68,6 +73,7 @@ fn main() {
         "run" => run::main(rest),
         "campaign" => campaign_cmd::main(rest),
         "train" => train::main(rest),
+        "soak" => soak::main(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())
