@@ -124,3 +124,40 @@ fn the_smoothed_3d_format_loads_and_names_its_errors() {
         "{err}"
     );
 }
+
+/// Found by the bad-input tests: a coordinate of 1e300 m made the edge check's spatial hash
+/// loop for ever, and a width of 1e300 m its neighbourhood search; both are now refused by
+/// value, with the line and column.
+#[test]
+fn huge_coordinates_or_widths_are_refused_not_hung() {
+    let square = |far: &str, width: &str| {
+        format!(
+            "# x_m,y_m,w_tr_right_m,w_tr_left_m\n0,0,5,5\n{far},0,{width},5\n{far},{far},5,5\n0,{far},5,5\n"
+        )
+    };
+    let err = reject("far.csv", &square("1e300", "5"));
+    assert!(err.to_string().contains("line 3, column x_m: coordinate 1e300 m lies beyond"), "{err}");
+    let err = reject("wide.csv", &square("100", "1e300"));
+    assert!(
+        err.to_string().contains("line 3, column w_tr_right_m: width 1e300 m is wider than 100 m"),
+        "{err}"
+    );
+}
+
+/// Found with the fix above: points tens of km apart still filled the spatial hash with
+/// millions of 25 m cells per segment (the cells now grow with the longest segment), and a lap of
+/// thousands of km took most of a minute to tabulate (laps over 100 km are now refused).
+#[test]
+fn tracks_of_far_apart_points_are_checked_or_refused_quickly() {
+    let started = std::time::Instant::now();
+    // A diamond with 24 km sides: a 96 km lap, accepted.
+    let r = 17_000.0;
+    let diamond =
+        format!("# x_m,y_m,w_tr_right_m,w_tr_left_m\n0,{},5,5\n{r},0,5,5\n0,{r},5,5\n-{r},0,5,5\n", -r);
+    let track = Track::parse("diamond.csv", &diamond).unwrap();
+    assert!((track.length() - 96_000.0).abs() < 10_000.0, "{}", track.length());
+    let vast = "# x_m,y_m,w_tr_right_m,w_tr_left_m\n0,0,5,5\n900000,0,5,5\n900000,900000,5,5\n0,900000,5,5\n";
+    let err = reject("vast.csv", vast);
+    assert!(err.to_string().contains("the centreline is 3600 km long; at most 100 km"), "{err}");
+    assert!(started.elapsed().as_secs_f64() < 5.0, "{:?}", started.elapsed());
+}

@@ -100,9 +100,14 @@ pub fn build(file: &str, layout: &Layout) -> Result<(Track, Closure), TrackError
             {
                 Piece::Arc { radius, turn: turn.to_radians(), width }
             }
-            _ => {
+            (straight, radius, turn) => {
+                // Say what was given, so a sign or a typo is seen at once.
+                let given = |v: Option<f64>| v.map_or("-".to_owned(), |v| v.to_string());
                 return Err(bad(format!(
-                    "{name}: give straight_m > 0, or radius_m > 0 with a non-zero turn_deg"
+                    "{name}: give straight_m > 0, or radius_m > 0 with a non-zero turn_deg (given: straight_m {}, radius_m {}, turn_deg {})",
+                    given(straight),
+                    given(radius),
+                    given(turn)
                 )));
             }
         });

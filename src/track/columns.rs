@@ -24,6 +24,16 @@ pub const ALL: [&str; 7] = [X, Y, W_RIGHT, W_LEFT, Z, PITCH, BANK];
 pub const MIN_POINTS: usize = 4;
 /// Steepest pitch or banking accepted, rad (45°: no race track comes close).
 pub const MAX_ANGLE_RAD: f64 = core::f64::consts::FRAC_PI_4;
+/// Largest |x|, |y| or |z| accepted, m: track files use local metric coordinates, and no circuit
+/// spans 1000 km. Beyond it the geometry's products overflow (a 1e300 m coordinate made the
+/// edge check's spatial hash loop for ever).
+pub const MAX_COORDINATE_M: f64 = 1.0e6;
+/// Longest centreline accepted, m: the Nordschleife is 20.8 km, and every stage after loading
+/// (arc-length tables, raceline, speed profile) costs time in proportion to the lap.
+pub const MAX_LAP_M: f64 = 100_000.0;
+/// Largest width accepted, m: no race track is 100 m from centreline to edge (real ones are
+/// under 20 m), and the overlap check searches a neighbourhood as wide as the widest width.
+pub const MAX_WIDTH_M: f64 = 100.0;
 
 /// Slot of `column` in a row, if it is a known column.
 pub fn slot(column: &str) -> Option<usize> {
@@ -38,10 +48,21 @@ pub fn check_value(column: &str, value: f64) -> Result<(), String> {
     if (column == W_RIGHT || column == W_LEFT) && value <= 0.0 {
         return Err(format!("width {value} must be greater than zero"));
     }
+    if (column == W_RIGHT || column == W_LEFT) && value > MAX_WIDTH_M {
+        return Err(format!("width {} m is wider than {MAX_WIDTH_M} m", shown(value)));
+    }
+    if (column == X || column == Y || column == Z) && value.abs() > MAX_COORDINATE_M {
+        return Err(format!("coordinate {} m lies beyond ±{} m", shown(value), shown(MAX_COORDINATE_M)));
+    }
     if (column == PITCH || column == BANK) && value.abs() > MAX_ANGLE_RAD {
         return Err(format!("angle {value} rad is steeper than 45°"));
     }
     Ok(())
+}
+
+/// `value` as written in a message: in exponent form when large (1e300, not 301 digits).
+fn shown(value: f64) -> String {
+    if value.abs() >= 1e6 { format!("{value:e}") } else { format!("{value}") }
 }
 
 /// Checks a column list (a CSV header or a JSON `columns` field): every required column,

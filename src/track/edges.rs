@@ -164,10 +164,21 @@ fn overlapping_parts(
 /// ((loop, segment), (loop, segment)). Segment i runs from point i to point i + 1. With
 /// `touching`, segments meeting at a point (e.g. a figure-eight through a shared vertex) count.
 fn crossings(loops: &[&[DVec2]], touching: bool) -> Vec<((usize, usize), (usize, usize))> {
+    let segment = |pts: &[DVec2], i: usize| (pts[i], pts[(i + 1) % pts.len()]);
+    // A segment goes into every cell its bounding box covers, so a few long segments (points far
+    // apart) would fill millions of 25 m cells: the cells grow to hold the longest in 8 × 8.
+    // Real tracks (points metres apart) keep the 25 m cells and their order of reports.
+    let longest = loops
+        .iter()
+        .flat_map(|pts| (0..pts.len()).map(move |i| segment(pts, i)))
+        .map(|(a, b)| (b - a).abs().max_element())
+        .fold(0.0, f64::max);
+    let size = CELL_M.max(longest / 8.0);
+    let cell = |v: f64| libm::floor(v / size) as i64;
     let mut grid: HashMap<(i64, i64), Vec<(usize, usize)>> = HashMap::new();
     for (l, pts) in loops.iter().enumerate() {
         for i in 0..pts.len() {
-            let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
+            let (a, b) = segment(pts, i);
             let (lo, hi) = (a.min(b), a.max(b));
             for cx in cell(lo.x)..=cell(hi.x) {
                 for cy in cell(lo.y)..=cell(hi.y) {

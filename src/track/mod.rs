@@ -214,6 +214,16 @@ impl Track {
         let w_right: Vec<f64> = rows.iter().map(|r| r.values[2]).collect();
         let w_left: Vec<f64> = rows.iter().map(|r| r.values[3]).collect();
         let centerline = ClosedPolyline::new(points);
+        if centerline.length() > columns::MAX_LAP_M {
+            return Err(TrackError::file(
+                file,
+                format!(
+                    "the centreline is {:.0} km long; at most {:.0} km is accepted",
+                    centerline.length() / 1000.0,
+                    columns::MAX_LAP_M / 1000.0
+                ),
+            ));
+        }
         let places: Vec<RowPlace> = rows.iter().map(|r| r.place).collect();
         edges::check(&centerline, &w_right, &w_left)
             .map_err(|problem| places[problem.index].error(file, problem.message))?;
