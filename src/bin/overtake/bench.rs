@@ -39,7 +39,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     config.validate().map_err(|e| Failure::usage(format!("bench planner: --grid: {e}")))?;
     let runs: usize = parsed.parse_or("runs", 200, "a whole number")?;
     if runs == 0 {
-        return Err(Failure::usage("bench planner: --runs must be at least 1"));
+        return Err(Failure::usage(format!("bench planner: --runs {runs} must be at least 1")));
     }
     let track = match parsed.value("track") {
         Some(_) => inputs::track(&parsed, "bench planner")?,

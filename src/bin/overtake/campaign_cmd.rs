@@ -54,10 +54,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         modes,
         threads,
     };
-    let (id, track) = inputs::track_by_path_or_id(track, "campaign")?;
-    let name = track.name().to_owned();
-    let setup = inputs::setup(&id, track, "campaign")?;
-    let started = Instant::now();
+    // The policy before the track: a bad checkpoint fails before the raceline is optimised.
     let selector = match (parsed.value("policy"), spec.modes.contains(&overtake::sim::Mode::Rl)) {
         (path, true) => Some(inputs::policy(path, "campaign")?),
         (Some(_), false) => {
@@ -65,6 +62,10 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         }
         (None, false) => None,
     };
+    let (id, track) = inputs::track_by_path_or_id(track, "campaign")?;
+    let name = track.name().to_owned();
+    let setup = inputs::setup(&id, track, "campaign")?;
+    let started = Instant::now();
     let metrics = campaign::run_with(&setup, &spec, selector.as_ref())
         .map_err(|e| Failure::runtime(format!("campaign: {e}")))?;
     let wall_s = started.elapsed().as_secs_f64();

@@ -149,8 +149,21 @@ fn scenario(parsed: &Parsed) -> Result<Scenario, Failure> {
             .map(|_| parsed.parse_or("distance", 0.0, "a distance in m"))
             .transpose()?,
     };
-    scenario.validate().map_err(|e| Failure::usage(format!("run: {e}")))?;
+    scenario.validate().map_err(|e| Failure::usage(format!("run: {}{e}", flag_of(&e))))?;
     Ok(scenario)
+}
+
+/// `--FLAG: ` for the scenario field a validation error `message` names (built from flags, the
+/// user gave the flag, not the field), or "".
+fn flag_of(message: &str) -> &'static str {
+    const FIELDS: [(&str, &str); 5] = [
+        ("ego.s_m", "--ego-s: "),
+        ("ego.n_m", "--ego-n: "),
+        ("opponents[0].gap_m", "--gap: "),
+        ("opponents[0].n_m", "--offset: "),
+        ("distance_m", "--distance: "),
+    ];
+    FIELDS.iter().find(|(field, _)| message.starts_with(field)).map_or("", |(_, flag)| flag)
 }
 
 /// Writes the trace as JSON (`.json`) or CSV (anything else).
