@@ -30,6 +30,11 @@ function clearError() {
   errorBox.hidden = true;
 }
 
+// The banner lies over the top of the stage, the Train…/Evaluate… buttons included: a click
+// dismisses it, so an error never locks the tools away.
+errorBox.title = 'Click to dismiss';
+errorBox.addEventListener('click', clearError);
+
 async function fetchText(path) {
   const response = await fetch(path);
   if (!response.ok) throw new Error(`${path}: could not be loaded (HTTP ${response.status})`);
