@@ -1,5 +1,5 @@
 //! `overtake reproduce` and `overtake merge` end to end: the Markdown of a sharded run merged is
-//! the single run's; bad input exits with code 2 and one line naming the flag or file.
+//! the single run's (their bad input is in tests/cli_bad_input.rs).
 #![cfg(not(target_arch = "wasm32"))] // spawns the binary: native only
 
 mod common;
@@ -18,13 +18,6 @@ fn overtake(args: &[&str]) -> Output {
 fn ok(out: &Output) -> String {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn fails_with(out: &Output, says: &str) {
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert_eq!(err.lines().count(), 1, "one line: {err}");
-    assert!(err.contains(says), "`{says}` not in: {err}");
 }
 
 /// A fresh folder per call (tests run side by side in one process).
@@ -131,53 +124,6 @@ fn two_shards_merged_write_the_single_runs_tables() {
     assert_eq!(
         single.lines().filter(|l| l.starts_with("| yas_marina |") || l.starts_with("| monza |")).count(),
         2
-    );
-}
-
-#[test]
-fn reproduce_and_merge_reject_bad_input_with_exit_code_2() {
-    let circuits = two_circuits();
-    let c = circuits.to_str().unwrap();
-    fails_with(&overtake(&["reproduce"]), "--tracks DIR is required");
-    fails_with(&overtake(&["reproduce", "--tracks", "/no/such/dir"]), "--tracks /no/such/dir");
-    fails_with(&overtake(&["reproduce", "--tracks", "tracks", "--shard", "2/2"]), "--shard `2/2`");
-    fails_with(
-        &overtake(&["reproduce", "--tracks", c, "--scenarios", "0"]),
-        "--scenarios 0 must be within 1..=",
-    );
-    fails_with(&overtake(&["reproduce", "--tracks", c, "--distance", "-5"]), "--distance `-5`");
-    fails_with(
-        &overtake(&["reproduce", "--tracks", c, "--policy", "/no/policy.safetensors"]),
-        "--policy /no/policy",
-    );
-    let only_monza = scratch("only-monza");
-    std::fs::copy(Path::new(c).join("monza.json"), only_monza.join("monza.json")).unwrap();
-    fails_with(
-        &overtake(&["reproduce", "--tracks", only_monza.to_str().unwrap()]),
-        "has no Yas Marina track",
-    );
-    let broken = scratch("broken");
-    std::fs::write(broken.join("YasMarina.csv"), "# x_m,y_m,w_tr_right_m,w_tr_left_m\n1,2,3\n").unwrap();
-    fails_with(&overtake(&["reproduce", "--tracks", broken.to_str().unwrap()]), "YasMarina.csv");
-
-    fails_with(&overtake(&["merge"]), "give the part files");
-    fails_with(&overtake(&["merge", "/no/part.json"]), "merge: /no/part.json");
-    let garbage = broken.join("garbage.json");
-    std::fs::write(&garbage, "{\"format\": \"overtake-part\", \"version\": 9}").unwrap();
-    fails_with(&overtake(&["merge", garbage.to_str().unwrap()]), "garbage.json");
-    fails_with(
-        &overtake(&[
-            "campaign",
-            "--track",
-            "oval",
-            "--opponent",
-            "reactive",
-            "--modes",
-            "nr",
-            "--out",
-            "x.json",
-        ]),
-        "--out FILE goes with --shard",
     );
 }
 

@@ -68,10 +68,15 @@ impl Part {
             Some(other) => return Err(format!("{file}: format `{other}` is not `{PART_FORMAT}`")),
             None => return Err(format!("{file}: no `format` field: not an overtake part file")),
         }
-        let part: Part = serde_json::from_value(value).map_err(|e| format!("{file}: {e}"))?;
-        if part.version != PART_VERSION {
-            return Err(format!("{file}: version {} is not {PART_VERSION}", part.version));
+        // The version before the rest: a newer file's fields may not parse here at all.
+        match value.get("version").and_then(serde_json::Value::as_u64) {
+            Some(v) if v == u64::from(PART_VERSION) => {}
+            Some(v) => {
+                return Err(format!("{file}: version {v} is not {PART_VERSION} (made by another build)"));
+            }
+            None => return Err(format!("{file}: no `version` field")),
         }
+        let part: Part = serde_json::from_value(value).map_err(|e| format!("{file}: {e}"))?;
         if part.shard.count == 0 || part.shard.index >= part.shard.count {
             return Err(format!("{file}: shard {} is not a valid K/N", part.shard));
         }

@@ -5,6 +5,7 @@ mod car;
 pub mod collision;
 mod digest;
 pub mod evaluation;
+pub mod finite;
 mod lap;
 pub mod link;
 mod metrics;
@@ -13,6 +14,9 @@ pub mod scenario;
 mod selector;
 mod setup;
 pub mod shard;
+// Catches panics per run and needs worker threads: native only.
+#[cfg(not(target_arch = "wasm32"))]
+pub mod soak;
 pub mod trace;
 mod world;
 pub mod zone;

@@ -56,10 +56,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         modes,
         threads,
     };
-    let (id, track) = inputs::track_by_path_or_id(track_arg, "campaign")?;
-    let name = track.name().to_owned();
-    let setup = inputs::setup(&id, track, "campaign")?;
     let started = Instant::now();
+    // The policy before the track: a bad checkpoint fails before the raceline is optimised.
     let (selector, policy_hash) =
         match (parsed.value("policy"), spec.modes.contains(&overtake::sim::Mode::Rl)) {
             (path, true) => {
@@ -71,6 +69,9 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             }
             (None, false) => (None, None),
         };
+    let (id, track) = inputs::track_by_path_or_id(track_arg, "campaign")?;
+    let name = track.name().to_owned();
+    let setup = inputs::setup(&id, track, "campaign")?;
     if let Some(shard) = shard {
         let mut inputs_map = BTreeMap::from([(id.clone(), track_identity(track_arg)?)]);
         if let Some(hash) = policy_hash {

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use overtake::sim::Digest;
-use overtake::track::{Track, shipped};
+use overtake::track::{Track, folder, shipped};
 
 use crate::failure::Failure;
 
@@ -20,21 +20,11 @@ pub struct Circuit {
     pub hash: String,
 }
 
-/// The project's list of its tracks, not a track.
-const INDEX_FILE: &str = "index.json";
-
 /// Every `.csv` and `.json` track in `dir`, sorted by file name. A file that does not load is an
 /// error naming it (`flag` names the option that gave the folder).
 pub fn load_dir(dir: &str, flag: &str, command: &str) -> Result<Vec<Circuit>, Failure> {
-    let entries =
-        std::fs::read_dir(dir).map_err(|e| Failure::usage(format!("{command}: --{flag} {dir}: {e}")))?;
-    let mut paths: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_file())
-        .filter(|p| matches!(p.extension().and_then(|x| x.to_str()), Some("csv" | "json")))
-        .filter(|p| p.file_name().and_then(|n| n.to_str()) != Some(INDEX_FILE))
-        .collect();
-    paths.sort();
+    let paths = folder::track_files(std::path::Path::new(dir))
+        .map_err(|e| Failure::usage(format!("{command}: --{flag} {e}")))?;
     if paths.is_empty() {
         return Err(Failure::usage(format!("{command}: --{flag} {dir} holds no .csv or .json track files")));
     }
@@ -44,7 +34,8 @@ pub fn load_dir(dir: &str, flag: &str, command: &str) -> Result<Vec<Circuit>, Fa
             let shown = path.display().to_string();
             let bytes =
                 std::fs::read(&path).map_err(|e| Failure::usage(format!("{command}: {shown}: {e}")))?;
-            let track = Track::load(&path).map_err(|e| Failure::usage(format!("{command}: {e}")))?;
+            let track =
+                Track::load(&path).map_err(|e| Failure::usage(format!("{command}: --{flag}: {e}")))?;
             let mut digest = Digest::new();
             digest.write(&bytes);
             Ok(Circuit { id: shipped::id_from_path(&shown), path, track, hash: digest.hex() })
