@@ -224,11 +224,14 @@ pub fn reproduce_markdown(merged: &Merged) -> String {
     );
     let wall = if merged.shards > 1 {
         format!(
-            "{WALL_TIME_PREFIX} {:.0} s summed over {} shards of {} threads each (longest shard {:.0} s).",
-            merged.wall_s, merged.shards, merged.threads, merged.longest_shard_s
+            "{WALL_TIME_PREFIX} {:.0} s summed over {} shards of {} each (longest shard {:.0} s).",
+            merged.wall_s,
+            merged.shards,
+            plural(merged.threads, "thread"),
+            merged.longest_shard_s
         )
     } else {
-        format!("{WALL_TIME_PREFIX} {:.0} s on {} threads.", merged.wall_s, merged.threads)
+        format!("{WALL_TIME_PREFIX} {:.0} s on {}.", merged.wall_s, plural(merged.threads, "thread"))
     };
     let _ = writeln!(out, "{wall}\n");
     let sections: [(&str, &str, &[PaperRow]); 3] = [
