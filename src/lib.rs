@@ -5,6 +5,7 @@
 //! Units are SI throughout (m, s, rad, m/s, m/s²).
 
 pub mod dynamics;
+pub mod fuzz_entry;
 pub mod geometry;
 pub mod history;
 pub mod planner;
