@@ -14,8 +14,11 @@ use overtake::rl::observation::RACE_SPEC;
 use overtake::rl::race_env::paper_library;
 use overtake::rl::{ObsSpec, Policy, PolicyConfig};
 
+/// A fuzz target's body: Ok, or the loader's error message.
+type Body = fn(&[u8]) -> Result<(), String>;
+
 /// Each target, its body, and the fewest seeds (valid ones among them) its directory holds.
-const TARGETS: [(&str, fn(&[u8]) -> Result<(), String>, usize, usize); 5] = [
+const TARGETS: [(&str, Body, usize, usize); 5] = [
     ("link_decoder", fuzz_entry::link_decoder, 8, 4),
     ("track_csv", fuzz_entry::track_csv, 9, 4),
     ("track_json", fuzz_entry::track_json, 8, 3),

@@ -103,6 +103,39 @@ fn negative_width_names_the_line_and_the_column() {
     assert!(msg.contains("-1.5"), "{msg}");
 }
 
+/// Found by the `track_csv` fuzz target (fuzz/regressions/track_csv/point_1e100_m_away_exhausts_memory):
+/// one coordinate of 7.8e100 m made the edge check's spatial hash fill billions of cells.
+#[test]
+fn track_csv_with_a_point_1e100_m_away_is_rejected_naming_the_column() {
+    let mut rows = square_rows();
+    rows[2] = "7.8e100,100,5,5";
+    let (line, column, msg) = line_error(&csv_with(&rows));
+    assert_eq!((line, column.as_deref()), (4, Some("x_m")));
+    assert!(msg.contains("value 78") && msg.contains("is beyond ±1e8 m"), "{msg}");
+}
+
+/// The same input's second cost: each 1.4e101 m segment was resampled every metre. Found while
+/// fixing the case above; a lap's length is now bounded before anything that grows with it.
+#[test]
+fn track_csv_longer_than_100_km_is_rejected_naming_its_length() {
+    let text = csv_with(&["0,-1e6,5,5", "1e6,0,5,5", "0,1e6,5,5", "-1e6,0,5,5"]);
+    let err = Track::parse("diamond.csv", &text).expect_err("a 5657 km lap");
+    assert!(err.to_string().contains("the centreline is 5656854 m long, at most 100000 m"), "{err}");
+}
+
+/// Within the bound, long segments stay cheap: a diamond with 21 km sides once filled
+/// 600 × 600 edge-check hash cells per segment; the cells now grow with the longest segment.
+#[test]
+fn track_csv_with_21_km_straights_loads_quickly() {
+    let text = csv_with(&["0,-15000,5,5", "15000,0,5,5", "0,15000,5,5", "-15000,0,5,5"]);
+    let start = std::time::Instant::now();
+    let track = Track::parse("diamond.csv", &text).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(track.len(), 4);
+    // The smooth loop through the corners: between the diamond (84.9 km) and its circle (94.2 km).
+    assert!((84_000.0..95_000.0).contains(&track.length()), "{}", track.length());
+    assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
+}
+
 #[test]
 fn zero_width_is_rejected() {
     let mut rows = square_rows();

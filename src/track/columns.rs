@@ -24,6 +24,14 @@ pub const ALL: [&str; 7] = [X, Y, W_RIGHT, W_LEFT, Z, PITCH, BANK];
 pub const MIN_POINTS: usize = 4;
 /// Steepest pitch or banking accepted, rad (45°: no race track comes close).
 pub const MAX_ANGLE_RAD: f64 = core::f64::consts::FRAC_PI_4;
+/// Largest magnitude of a coordinate, elevation or width accepted, m: beyond any map projection
+/// of the Earth (UTM northings reach 10^7 m), and small enough that every distance and product
+/// the geometry forms from them stays finite.
+pub const MAX_LENGTH_M: f64 = 1e8;
+/// Longest centreline accepted (through its points, closed), m: above every circuit (the
+/// Nordschleife with the GP track is 25.4 km, the Snaefell Mountain Course 60.7 km), and the
+/// loaders' time and memory grow with it (the smooth line is resampled every metre).
+pub const MAX_LAP_M: f64 = 100_000.0;
 
 /// Slot of `column` in a row, if it is a known column.
 pub fn slot(column: &str) -> Option<usize> {
@@ -40,6 +48,9 @@ pub fn check_value(column: &str, value: f64) -> Result<(), String> {
     }
     if (column == PITCH || column == BANK) && value.abs() > MAX_ANGLE_RAD {
         return Err(format!("angle {value} rad is steeper than 45°"));
+    }
+    if column != PITCH && column != BANK && value.abs() > MAX_LENGTH_M {
+        return Err(format!("value {value} m is beyond ±{MAX_LENGTH_M:e} m"));
     }
     Ok(())
 }

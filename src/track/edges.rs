@@ -19,8 +19,12 @@ use crate::geometry::ClosedPolyline;
 const NEAR_S_M: f64 = 150.0;
 /// An edge crossing is explained by a centreline crossing within this distance along both pieces, m.
 const CROSSING_MATCH_M: f64 = 60.0;
-/// Cell size of the spatial hash for segment pairs, m.
+/// Cell size of the spatial hash for segment pairs, m, unless the track's scale needs larger.
 const CELL_M: f64 = 25.0;
+/// The most cells per axis one segment's box or one search reach may span: the spatial hashes
+/// grow their cells beyond [`CELL_M`] to keep to this, so the cells they fill stay proportional to
+/// the points however long a segment or wide the road (a point 10^100 m away once needed billions).
+const MAX_SPAN_CELLS: f64 = 8.0;
 /// Road surfaces may touch by this much before they count as overlapping (data noise), m.
 const OVERLAP_TOLERANCE_M: f64 = 0.5;
 
@@ -132,16 +136,17 @@ fn overlapping_parts(
 ) -> Option<(usize, usize)> {
     let pts = line.points();
     let widest = w_right.iter().chain(w_left).copied().fold(0.0, f64::max);
+    let size = CELL_M.max(2.0 * widest / MAX_SPAN_CELLS);
     let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
     for (i, p) in pts.iter().enumerate() {
-        grid.entry((cell(p.x), cell(p.y))).or_default().push(i);
+        grid.entry((cell(p.x, size), cell(p.y, size))).or_default().push(i);
     }
-    let reach = (2.0 * widest / CELL_M).ceil() as i64;
+    let reach = (2.0 * widest / size).ceil() as i64;
     let facing = |i: usize, toward: DVec2| {
         if (toward - pts[i]).dot(line.left_normal(i)) >= 0.0 { w_left[i] } else { w_right[i] }
     };
     for (a, &p) in pts.iter().enumerate() {
-        let (cx, cy) = (cell(p.x), cell(p.y));
+        let (cx, cy) = (cell(p.x, size), cell(p.y, size));
         for dx in -reach..=reach {
             for dy in -reach..=reach {
                 let Some(members) = grid.get(&(cx + dx, cy + dy)) else { continue };
@@ -164,13 +169,20 @@ fn overlapping_parts(
 /// ((loop, segment), (loop, segment)). Segment i runs from point i to point i + 1. With
 /// `touching`, segments meeting at a point (e.g. a figure-eight through a shared vertex) count.
 fn crossings(loops: &[&[DVec2]], touching: bool) -> Vec<((usize, usize), (usize, usize))> {
+    let segment = |pts: &[DVec2], i: usize| (pts[i], pts[(i + 1) % pts.len()]);
+    let longest = loops
+        .iter()
+        .flat_map(|pts| (0..pts.len()).map(|i| segment(pts, i)))
+        .map(|(a, b)| (b - a).abs().max_element())
+        .fold(0.0, f64::max);
+    let size = CELL_M.max(longest / MAX_SPAN_CELLS);
     let mut grid: HashMap<(i64, i64), Vec<(usize, usize)>> = HashMap::new();
     for (l, pts) in loops.iter().enumerate() {
         for i in 0..pts.len() {
-            let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
+            let (a, b) = segment(pts, i);
             let (lo, hi) = (a.min(b), a.max(b));
-            for cx in cell(lo.x)..=cell(hi.x) {
-                for cy in cell(lo.y)..=cell(hi.y) {
+            for cx in cell(lo.x, size)..=cell(hi.x, size) {
+                for cy in cell(lo.y, size)..=cell(hi.y, size) {
                     grid.entry((cx, cy)).or_default().push((l, i));
                 }
             }
@@ -187,8 +199,7 @@ fn crossings(loops: &[&[DVec2]], touching: bool) -> Vec<((usize, usize), (usize,
                 if la == lb && adjacent(ia, ib, pa.len()) {
                     continue;
                 }
-                let seg = |p: &[DVec2], i: usize| (p[i], p[(i + 1) % p.len()]);
-                if segments_cross(seg(pa, ia), seg(pb, ib), touching) {
+                if segments_cross(segment(pa, ia), segment(pb, ib), touching) {
                     let pair = ((la, ia), (lb, ib));
                     if !found.contains(&pair) {
                         found.push(pair);
@@ -200,8 +211,9 @@ fn crossings(loops: &[&[DVec2]], touching: bool) -> Vec<((usize, usize), (usize,
     found
 }
 
-fn cell(v: f64) -> i64 {
-    libm::floor(v / CELL_M) as i64
+/// The hash cell of coordinate `v` for cells of `size` m.
+fn cell(v: f64, size: f64) -> i64 {
+    libm::floor(v / size) as i64
 }
 
 fn adjacent(a: usize, b: usize, n: usize) -> bool {

@@ -214,6 +214,18 @@ impl Track {
         let w_right: Vec<f64> = rows.iter().map(|r| r.values[2]).collect();
         let w_left: Vec<f64> = rows.iter().map(|r| r.values[3]).collect();
         let centerline = ClosedPolyline::new(points);
+        // Before anything whose cost grows with the length (the edge check's hash, the 1 m
+        // resampling of the smooth line).
+        if centerline.length() > columns::MAX_LAP_M {
+            return Err(TrackError::file(
+                file,
+                format!(
+                    "the centreline is {:.0} m long, at most {:.0} m",
+                    centerline.length(),
+                    columns::MAX_LAP_M
+                ),
+            ));
+        }
         let places: Vec<RowPlace> = rows.iter().map(|r| r.place).collect();
         edges::check(&centerline, &w_right, &w_left)
             .map_err(|problem| places[problem.index].error(file, problem.message))?;
