@@ -94,16 +94,21 @@ pub fn vehicle_json(data: &[u8]) -> Result<(), String> {
 }
 
 /// `checkpoint`: [`Checkpoint::from_bytes_unchecked`] and [`PolicySelector::from_bytes`] (the
-/// CLI's and page's path). An accepted checkpoint gives finite probabilities summing to 1 on a
-/// zero observation and saves to bytes that load again.
+/// CLI's and page's path). An accepted checkpoint picks an action within its count on a zero
+/// observation, gives probabilities summing to 1 whenever its logits are finite (finite weights
+/// may still overflow f32 in a deep enough network), and saves to bytes that load again.
 pub fn checkpoint(data: &[u8]) -> Result<(), String> {
     let selector = PolicySelector::from_bytes(data, "fuzz");
     let checkpoint = Checkpoint::from_bytes_unchecked(data).map_err(|e| e.to_string())?;
     let policy = &checkpoint.policy;
-    let probabilities = policy.probabilities(&vec![0.0; policy.spec().len()]);
-    let sum: f32 = probabilities.iter().sum();
-    assert_eq!(probabilities.len(), policy.actions());
-    assert!(probabilities.iter().all(|p| p.is_finite()) && (sum - 1.0).abs() < 1e-3, "{probabilities:?}");
+    let obs = vec![0.0; policy.spec().len()];
+    assert!(policy.greedy(&obs) < policy.actions());
+    if policy.logits(&obs).iter().all(|l| l.is_finite()) {
+        let probabilities = policy.probabilities(&obs);
+        let sum: f32 = probabilities.iter().sum();
+        assert_eq!(probabilities.len(), policy.actions());
+        assert!(probabilities.iter().all(|p| p.is_finite()) && (sum - 1.0).abs() < 1e-3, "{probabilities:?}");
+    }
     let bytes = checkpoint.to_bytes().map_err(|e| format!("saving an accepted checkpoint: {e}"))?;
     let again = Checkpoint::from_bytes_unchecked(&bytes).unwrap_or_else(|e| panic!("saved checkpoint: {e}"));
     assert_eq!(again.policy.actions(), policy.actions());

@@ -87,6 +87,14 @@ fn every_minimised_crash_returns() {
     assert_eq!(replayed, on_disk);
 }
 
+/// The shipped policy (too large for a seed, 233 KB) passes the checkpoint target's checks,
+/// including the finite-weights one the fuzzer's NaN checkpoint brought in.
+#[test]
+fn the_shipped_policy_passes_the_checkpoint_target() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("www/policies/overtake-rl.safetensors");
+    fuzz_entry::checkpoint(&fs::read(path).unwrap()).unwrap();
+}
+
 /// The seed checkpoints: a tiny network for the racing spec (a few KB; the shipped policy is
 /// 233 KB), and near-valid variants the selector must reject.
 fn tiny_checkpoint(spec: ObsSpec, actions: usize, library: &str) -> Vec<u8> {

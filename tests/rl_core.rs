@@ -197,6 +197,24 @@ fn corrupt_checkpoints_are_errors_not_panics() {
     assert!(err.to_string().starts_with("corrupt checkpoint"), "{err}");
 }
 
+/// Found by the `checkpoint` fuzz target (fuzz/regressions/checkpoint/nan_weight_gives_nan_probabilities):
+/// flipped bits in the data made a weight NaN, the checkpoint loaded, and every action
+/// probability was NaN.
+#[wasm_bindgen_test(unsupported = test)]
+fn checkpoint_with_a_nan_weight_is_rejected_naming_the_tensor() {
+    let mut bytes = checkpoint().to_bytes().unwrap();
+    let header_len = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
+    let header: serde_json::Value = serde_json::from_slice(&bytes[8..8 + header_len]).unwrap();
+    let start = header["ego.1.weight"]["data_offsets"][0].as_u64().unwrap() as usize;
+    let at = 8 + header_len + start + 4 * 5; // value 5
+    for (value, shown) in [(f32::NAN, "NaN"), (f32::INFINITY, "inf")] {
+        bytes[at..at + 4].copy_from_slice(&value.to_le_bytes());
+        let err = Checkpoint::from_bytes(&bytes, &RACING, 3).unwrap_err().to_string();
+        let expected = format!("tensor `ego.1.weight` value 5 is {shown}, weights must be finite");
+        assert!(err.starts_with("corrupt checkpoint") && err.contains(&expected), "{err}");
+    }
+}
+
 #[cfg(not(target_arch = "wasm32"))]
 #[test]
 fn checkpoint_files_round_trip() {

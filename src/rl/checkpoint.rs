@@ -133,7 +133,14 @@ impl Checkpoint {
                     t.shape()
                 )));
             }
-            Ok(t.data().chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect())
+            let values: Vec<f32> =
+                t.data().chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
+            // Training never writes a non-finite weight; one here is a damaged file, and it would
+            // turn every probability into NaN.
+            if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(corrupt(format!("tensor `{name}` value {i} is {v}, weights must be finite")));
+            }
+            Ok(values)
         };
         let mut params = Vec::new();
         for l in plan.layers() {
