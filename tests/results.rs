@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use overtake::planner::PlannerConfig;
-use overtake::results::{self, Block, Merged, PART_FORMAT, PART_VERSION, Part, Plan, Work, render};
+use overtake::results::{self, Block, Merged, Part, Plan, Work, render};
 use overtake::rl::PolicySelector;
 use overtake::sim::campaign::{self, CampaignSpec};
 use overtake::sim::{Mode, OpponentKind, Setup, Shard, WeightSelector};
@@ -58,16 +58,7 @@ fn plan() -> Plan {
 
 fn part(plan: &Plan, shard: Shard, setups: &BTreeMap<String, Arc<Setup>>, threads: usize) -> Part {
     let records = results::run(plan, setups, Some(&selector()), shard, threads).unwrap();
-    let part = Part {
-        format: PART_FORMAT.to_owned(),
-        version: PART_VERSION,
-        plan: plan.clone(),
-        shard,
-        records,
-        runtime: None,
-        wall_s: 1.0,
-        threads,
-    };
+    let part = Part::new(plan.clone(), shard, records, None, 1.0, threads);
     // Through the file format, as between machines.
     Part::from_json("part.json", &part.to_json()).unwrap()
 }

@@ -53,6 +53,27 @@ pub struct Merged {
 }
 
 impl Part {
+    /// Shard `shard`'s part of `plan` in the current format.
+    pub fn new(
+        plan: Plan,
+        shard: Shard,
+        records: Vec<Record>,
+        runtime: Option<Runtime>,
+        wall_s: f64,
+        threads: usize,
+    ) -> Part {
+        Part {
+            format: PART_FORMAT.to_owned(),
+            version: PART_VERSION,
+            plan,
+            shard,
+            records,
+            runtime,
+            wall_s,
+            threads,
+        }
+    }
+
     /// The part as pretty JSON.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))

@@ -7,7 +7,7 @@
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-use overtake::results::{self, Block, PART_FORMAT, PART_VERSION, Part, Plan, Work};
+use overtake::results::{self, Block, Part, Plan, Work};
 use overtake::sim::Shard;
 use overtake::sim::campaign::{self, CampaignSpec, DEFAULT_SCENARIOS};
 
@@ -97,16 +97,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         let records = results::run(&plan, &setups, selector.as_ref(), shard, threads)
             .map_err(|e| Failure::runtime(format!("campaign: {e}")))?;
         let wall_s = started.elapsed().as_secs_f64();
-        let part = Part {
-            format: PART_FORMAT.to_owned(),
-            version: PART_VERSION,
-            plan,
-            shard,
-            records,
-            runtime: None,
-            wall_s,
-            threads,
-        };
+        let part = Part::new(plan, shard, records, None, wall_s, threads);
         match parsed.value("out") {
             Some(out) => {
                 output::write(out, &part.to_json(), "campaign")?;

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use overtake::planner::PlannerConfig;
-use overtake::results::{self, Merged, PART_FORMAT, PART_VERSION, Part, ReproduceCounts};
+use overtake::results::{self, Merged, Part, ReproduceCounts};
 use overtake::sim::pool::map_in_order;
 use overtake::sim::{Setup, Shard};
 
@@ -93,16 +93,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     };
     let wall_s = started.elapsed().as_secs_f64();
     if let Some(shard) = shard {
-        let part = Part {
-            format: PART_FORMAT.to_owned(),
-            version: PART_VERSION,
-            plan,
-            shard,
-            records,
-            runtime,
-            wall_s,
-            threads,
-        };
+        let part = Part::new(plan, shard, records, runtime, wall_s, threads);
         let default = format!("reproduce-part-{}-of-{}.json", shard.index, shard.count);
         let out = parsed.value("out").unwrap_or(&default);
         output::write(out, &part.to_json(), "reproduce")?;
