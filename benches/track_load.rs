@@ -1,4 +1,5 @@
-//! Parsing speed of the two track formats on the shipped oval (CSV made from it in memory).
+//! Parsing speed of the two track formats on the shipped oval (CSV made from it in memory), and
+//! of a track of far-apart points (the edge check's spatial hash once filled millions of cells).
 //! Native only: criterion does not build for wasm32, where this file is an empty program.
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -20,6 +21,14 @@ mod bench {
         c.bench_function("parse oval csv (312 points)", |b| {
             b.iter(|| Track::parse("oval.csv", &csv).unwrap())
         });
+        let diamond =
+            "# x_m,y_m,w_tr_right_m,w_tr_left_m\n0,-15000,5,5\n15000,0,5,5\n0,15000,5,5\n-15000,0,5,5\n";
+        let mut group = c.benchmark_group("far apart");
+        group.sample_size(10);
+        group.bench_function("parse diamond csv (21 km sides)", |b| {
+            b.iter(|| Track::parse("diamond.csv", diamond).unwrap())
+        });
+        group.finish();
     }
 }
 

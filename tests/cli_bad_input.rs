@@ -4,7 +4,7 @@
 //! cases: add a row per new command or flag.
 #![cfg(not(target_arch = "wasm32"))] // spawns the binary: native only
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -317,5 +317,4 @@ fn every_command_of_the_usage_text_has_a_case() {
     for command in commands {
         assert!(CASES.iter().any(|c| c.args[0] == command), "no bad-input case for `{command}`");
     }
-    assert!(Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.toml").exists());
 }

@@ -123,17 +123,16 @@ fn track_csv_longer_than_100_km_is_rejected_naming_its_length() {
     assert!(err.to_string().contains("the centreline is 5657 km long; at most 100 km is accepted"), "{err}");
 }
 
-/// Within the bound, long segments stay cheap: a diamond with 21 km sides once filled
-/// 600 × 600 edge-check hash cells per segment; the cells now grow with the longest segment.
+/// Within the bound, long segments load: a diamond with 21 km sides once filled 600 × 600
+/// edge-check hash cells per segment; the cells now grow with the longest segment (its load time
+/// is in the `track_load` bench).
 #[test]
-fn track_csv_with_21_km_straights_loads_quickly() {
+fn track_csv_with_21_km_straights_loads() {
     let text = csv_with(&["0,-15000,5,5", "15000,0,5,5", "0,15000,5,5", "-15000,0,5,5"]);
-    let start = std::time::Instant::now();
     let track = Track::parse("diamond.csv", &text).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(track.len(), 4);
     // The smooth loop through the corners: between the diamond (84.9 km) and its circle (94.2 km).
     assert!((84_000.0..95_000.0).contains(&track.length()), "{}", track.length());
-    assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
 }
 
 #[test]

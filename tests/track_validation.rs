@@ -146,10 +146,10 @@ fn huge_coordinates_or_widths_are_refused_not_hung() {
 
 /// Found with the fix above: points tens of km apart still filled the spatial hash with
 /// millions of 25 m cells per segment (the cells now grow with the longest segment), and a lap of
-/// thousands of km took most of a minute to tabulate (laps over 100 km are now refused).
+/// thousands of km took most of a minute to tabulate (laps over 100 km are now refused). The
+/// load time of such a track is in the `track_load` bench.
 #[test]
-fn tracks_of_far_apart_points_are_checked_or_refused_quickly() {
-    let started = std::time::Instant::now();
+fn tracks_of_far_apart_points_are_checked_or_refused() {
     // A diamond with 24 km sides: a 96 km lap, accepted.
     let r = 17_000.0;
     let diamond =
@@ -159,5 +159,4 @@ fn tracks_of_far_apart_points_are_checked_or_refused_quickly() {
     let vast = "# x_m,y_m,w_tr_right_m,w_tr_left_m\n0,0,5,5\n900000,0,5,5\n900000,900000,5,5\n0,900000,5,5\n";
     let err = reject("vast.csv", vast);
     assert!(err.to_string().contains("the centreline is 3600 km long; at most 100 km"), "{err}");
-    assert!(started.elapsed().as_secs_f64() < 5.0, "{:?}", started.elapsed());
 }

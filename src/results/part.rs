@@ -102,7 +102,7 @@ impl Part {
             return Err(format!("{file}: shard {} is not a valid K/N", part.shard));
         }
         part.plan.validate().map_err(|e| format!("{file}: {e}"))?;
-        let owned: Vec<usize> = (0..part.plan.jobs().len()).filter(|&j| part.shard.owns(j)).collect();
+        let owned: Vec<usize> = (0..part.plan.job_count()).filter(|&j| part.shard.owns(j)).collect();
         let got: Vec<usize> = part.records.iter().map(|r| r.job).collect();
         if got != owned {
             let missing = owned.iter().find(|j| !got.contains(j));
@@ -149,7 +149,7 @@ pub fn merge(parts: &[(String, Part)]) -> Result<Merged, String> {
         return Err(format!("merge: shard {k}/{count} is missing"));
     }
     let present: Vec<&Part> = by_shard.into_iter().flatten().map(|(_, p)| p).collect();
-    let jobs = first.plan.jobs().len();
+    let jobs = first.plan.job_count();
     // Records are in job order and exactly the owned jobs (checked on load), so each shard's
     // next record is the next job it owns.
     let mut next = vec![0_usize; count];

@@ -134,6 +134,11 @@ impl Plan {
         jobs
     }
 
+    /// How many jobs the plan has.
+    pub fn job_count(&self) -> usize {
+        self.blocks.iter().map(|b| b.work.mode_names().len() * b.work.per_mode()).sum()
+    }
+
     /// The range of job indices of each block.
     pub fn block_ranges(&self) -> Vec<std::ops::Range<usize>> {
         let mut start = 0;
