@@ -132,11 +132,7 @@ pub fn run_scenario(
     sc: &Scenario,
     selector: Option<&Arc<dyn WeightSelector>>,
 ) -> Result<Outcome, String> {
-    let mut world = match (sc.mode, selector) {
-        (Mode::Rl, Some(selector)) => World::with_selector(Arc::clone(setup), sc, Arc::clone(selector))?,
-        (Mode::Rl, None) => return Err("mode rl needs a policy to select the weights".to_owned()),
-        _ => World::new(Arc::clone(setup), sc)?,
-    };
+    let mut world = World::for_mode(Arc::clone(setup), sc, selector)?;
     world.run();
     Ok(Outcome { digest: world.digest(), metrics: world.metrics })
 }

@@ -209,12 +209,8 @@ fn drive(
     selector: Option<&Arc<dyn WeightSelector>>,
     report: &mut RunReport,
 ) -> Result<(), String> {
-    let mut world = match (sc.mode, selector) {
-        (Mode::Rl, Some(selector)) => World::with_selector(Arc::clone(setup), sc, Arc::clone(selector)),
-        (Mode::Rl, None) => Err("mode rl needs a policy to select the weights".to_owned()),
-        _ => World::new(Arc::clone(setup), sc),
-    }
-    .map_err(|e| format!("laps {}: {e}", report.laps))?;
+    let mut world =
+        World::for_mode(Arc::clone(setup), sc, selector).map_err(|e| format!("laps {}: {e}", report.laps))?;
     // One lap's allowance per lap begun, so a multi-lap run is not cut short by the limit.
     world.set_step_limit(MAX_STEPS.saturating_mul(report.laps.ceil().max(1.0) as usize));
     let mut bad = non_finite(&world);

@@ -150,6 +150,20 @@ impl World {
         World::build(setup, scenario, Some(selector), false)
     }
 
+    /// The world of `scenario`, with `selector` choosing the ego's weights when its mode is `rl`
+    /// (an error names the mode when there is none) and ignored in every other mode.
+    pub fn for_mode(
+        setup: Arc<Setup>,
+        scenario: &Scenario,
+        selector: Option<&Arc<dyn WeightSelector>>,
+    ) -> Result<World, String> {
+        match (scenario.mode, selector) {
+            (Mode::Rl, Some(selector)) => World::with_selector(setup, scenario, Arc::clone(selector)),
+            (Mode::Rl, None) => Err("mode rl needs a policy to select the weights".to_owned()),
+            _ => World::new(setup, scenario),
+        }
+    }
+
     /// As [`World::new`], but the caller gives the ego's weights before every step with
     /// [`World::set_ego_weights`] (an RL environment's action); a step without it keeps the last ones.
     /// The opponents are planned; the ego is not yet.
