@@ -61,6 +61,14 @@ impl PeriodicSpline {
     /// Value and derivatives at `t` (any real; wrapped by the period).
     pub fn eval(&self, t: f64) -> SplinePoint {
         let (i, a) = self.locate(t);
+        self.eval_in(i, a)
+    }
+
+    /// [`PeriodicSpline::eval`] in interval `i` at offset `a` into it, as
+    /// [`PeriodicSpline::locate_wrapped`] gives them: splines on the same knots (the two
+    /// coordinates of a loop) share one lookup.
+    #[inline]
+    pub fn eval_in(&self, i: usize, a: f64) -> SplinePoint {
         let [c0, c1, c2, c3] = self.coeffs[i];
         SplinePoint {
             value: c0 + a * (c1 + a * (c2 + a * c3)),
@@ -68,6 +76,24 @@ impl PeriodicSpline {
             d2: 2.0 * c2 + 6.0 * a * c3,
             d3: 6.0 * c3,
         }
+    }
+
+    /// The interval index of `t`, the offset into that interval, and `t − t₀` wrapped into
+    /// `[0, period)` (for a spline whose first knot is 0: `t` wrapped, so one remainder serves
+    /// the lookup and the caller's own wrap).
+    #[inline]
+    pub fn locate_wrapped(&self, t: f64) -> (usize, f64, f64) {
+        let t0 = self.knots[0];
+        let mut u = (t - t0) % self.period;
+        if u < 0.0 {
+            u += self.period;
+        }
+        let n = self.knots.len();
+        let i = match self.uniform_step {
+            Some(step) => ((u / step) as usize).min(n - 1),
+            None => self.knots.partition_point(|&k| k - t0 <= u).saturating_sub(1),
+        };
+        (i, u - (self.knots[i] - t0), u)
     }
 
     /// Value only at `t`.
@@ -79,17 +105,8 @@ impl PeriodicSpline {
 
     /// Interval index and offset into it for parameter `t`.
     fn locate(&self, t: f64) -> (usize, f64) {
-        let t0 = self.knots[0];
-        let mut u = (t - t0) % self.period;
-        if u < 0.0 {
-            u += self.period;
-        }
-        let n = self.knots.len();
-        let i = match self.uniform_step {
-            Some(step) => ((u / step) as usize).min(n - 1),
-            None => self.knots.partition_point(|&k| k - t0 <= u).saturating_sub(1),
-        };
-        (i, u - (self.knots[i] - t0))
+        let (i, a, _) = self.locate_wrapped(t);
+        (i, a)
     }
 }
 

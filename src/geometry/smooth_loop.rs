@@ -141,7 +141,10 @@ impl SmoothLoop {
 
     /// Full geometry at arc length `s`.
     pub fn at(&self, s: f64) -> LinePoint {
-        let (px, py) = (self.x.eval(s), self.y.eval(s));
+        // x and y share their knots (from 0, period = length), so one remainder and one lookup
+        // serve both and the wrapped s: the same operations as three separate ones.
+        let (i, a, wrapped) = self.x.locate_wrapped(s);
+        let (px, py) = (self.x.eval_in(i, a), self.y.eval_in(i, a));
         let d1 = DVec2::new(px.d1, py.d1);
         let d2 = DVec2::new(px.d2, py.d2);
         let d3 = DVec2::new(px.d3, py.d3);
@@ -153,7 +156,7 @@ impl SmoothLoop {
             - 3.0 * cross * d1.dot(d2) / (speed2 * speed2 * speed))
             / speed;
         let tangent = d1 / speed;
-        LinePoint { s: self.wrap(s), pos: DVec2::new(px.value, py.value), tangent, kappa, dkappa }
+        LinePoint { s: wrapped, pos: DVec2::new(px.value, py.value), tangent, kappa, dkappa }
     }
 
     /// Cartesian position of Frenet `(s, n)`, m.

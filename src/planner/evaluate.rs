@@ -113,7 +113,7 @@ impl Station {
     pub fn new(reference: &ReferenceLine, lon: &super::Polynomial, t: f64) -> Station {
         let [s, s_dot, s_ddot] = lon.eval(t);
         let p = reference.line().at(s);
-        let road = reference.road(s);
+        let road = reference.road_wrapped(p.s);
         let a = &road.attitude;
         let trig = if reference.is_3d() { a.trig() } else { crate::track::AttitudeTrig::FLAT };
         Station {
