@@ -275,3 +275,36 @@ fn predictions_follow_constant_speed_or_the_opponents_own_plan() {
     // constant-offset one.
     assert!(own.n[29].abs() < 1.5);
 }
+
+/// The headway scaling of the proximity Gaussian: a gap ahead shrinks by v_h/ṡ above v_h; a gap
+/// behind, or at a speed below v_h, is left alone.
+#[wasm_bindgen_test(unsupported = test)]
+fn the_headway_speed_shortens_gaps_ahead_at_speed() {
+    let scales = planner::CostScales { proximity_headway_mps: 15.0, ..planner::CostScales::default() };
+    assert_eq!(scales.proximity_gap(17.0, 80.0), 17.0 * 15.0 / 80.0);
+    assert_eq!(scales.proximity_gap(-17.0, 80.0), -17.0);
+    assert_eq!(scales.proximity_gap(17.0, 10.0), 17.0);
+    assert_eq!(planner::CostScales::default().proximity_gap(17.0, 80.0), 17.0);
+}
+
+/// 25 m behind a car at 35 m/s on the oval's straight, every candidate's proximity term grows
+/// with a 15 m/s headway speed (the same candidates: only the cost changes).
+#[wasm_bindgen_test(unsupported = test)]
+fn a_headway_speed_raises_the_proximity_term_behind_a_fast_car() {
+    let (_, vehicle, reference) = oval();
+    let (ego, opp, plain) = ego_and_opponent(&reference, 25.0, 0.0);
+    let mut headway = plain;
+    headway.costs.proximity_headway_mps = 15.0;
+    let plan = |config: &PlannerConfig| {
+        planner::plan(&reference, &vehicle, config, &ego, std::slice::from_ref(&opp), &WeightSet::AG)
+    };
+    let (a, b) = (plan(&plain), plan(&headway));
+    assert_eq!(a.candidates.count, b.candidates.count);
+    let proximity = |p: &planner::Plan, c: usize| p.candidates.terms[c].proximity;
+    let feasible = (0..a.candidates.count).filter(|&c| a.candidates.failure[c].is_none());
+    let mut ratios: Vec<f64> = feasible.map(|c| proximity(&b, c) / proximity(&a, c).max(1e-300)).collect();
+    ratios.sort_by(f64::total_cmp);
+    assert!(ratios[0] >= 1.0, "a proximity term fell: ratio {}", ratios[0]);
+    let median = ratios[ratios.len() / 2];
+    assert!(median > 10.0, "median ratio {median} (18 when written)");
+}

@@ -39,6 +39,26 @@ pub struct CostScales {
     pub proximity_fade: f64,
     /// Scale of the collision term, so its weight meets the others' at comparable size.
     pub collision_scale: f64,
+    /// Headway speed v_h of the proximity Gaussian, m/s. For an opponent *ahead*, at a station
+    /// where the candidate runs at ṡ > v_h, the gap enters the Gaussian as Δs·v_h/ṡ. The term
+    /// then measures time headway at speed: 17 m behind a car at 80 m/s counts as 3.2 m would
+    /// at v_h = 15 m/s. Infinite (the default) keeps the plain distance Gaussian that every
+    /// table in the README was measured with; see the README's simulator calibration for what
+    /// 15 m/s does.
+    pub proximity_headway_mps: f64,
+}
+
+impl CostScales {
+    /// The longitudinal gap `ds` (m, positive: the opponent is ahead) as the proximity Gaussian
+    /// weighs it at a station where the candidate runs at `s_dot` (m/s).
+    #[inline]
+    pub fn proximity_gap(&self, ds: f64, s_dot: f64) -> f64 {
+        if ds > 0.0 && s_dot > self.proximity_headway_mps {
+            ds * self.proximity_headway_mps / s_dot
+        } else {
+            ds
+        }
+    }
 }
 
 impl Default for CostScales {
@@ -50,6 +70,7 @@ impl Default for CostScales {
             overspeed_factor: 4.0,
             proximity_fade: 4.0,
             collision_scale: 10.0,
+            proximity_headway_mps: f64::INFINITY,
         }
     }
 }

@@ -140,8 +140,9 @@ fn prepare(ws: &mut Workspace, inputs: &PlanInputs, group: &Group) {
         ws.opponents.extend(opponents.iter().map(|opp| {
             let ds = wrapped_gap(opp.s[k] - st.lon[0], lap);
             let reach_s = 0.5 * (vehicle.length_m + opp.length_m) + scales.collision_margin_m;
+            let gap = scales.proximity_gap(ds, st.lon[1]);
             Opponent {
-                gaussian: libm::exp(-scales.proximity_ks * ds * ds) * fade,
+                gaussian: libm::exp(-scales.proximity_ks * gap * gap) * fade,
                 overlaps_s: ds.abs() < reach_s,
                 n: opp.n[k],
                 v: opp.v[k],
