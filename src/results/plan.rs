@@ -84,6 +84,11 @@ impl Work {
         }
     }
 
+    /// How many jobs the block has: one per mode and scenario (or lap).
+    pub fn job_count(&self) -> usize {
+        self.mode_names().len() * self.per_mode()
+    }
+
     /// The campaign's opponent kind (`None` for laps or an unknown name).
     pub fn opponent(&self) -> Option<OpponentKind> {
         match self {
@@ -136,7 +141,7 @@ impl Plan {
 
     /// How many jobs the plan has.
     pub fn job_count(&self) -> usize {
-        self.blocks.iter().map(|b| b.work.mode_names().len() * b.work.per_mode()).sum()
+        self.blocks.iter().map(|b| b.work.job_count()).sum()
     }
 
     /// The range of job indices of each block.
@@ -145,7 +150,7 @@ impl Plan {
         self.blocks
             .iter()
             .map(|b| {
-                let end = start + b.work.mode_names().len() * b.work.per_mode();
+                let end = start + b.work.job_count();
                 let range = start..end;
                 start = end;
                 range
