@@ -68,7 +68,7 @@ impl PeriodicSpline {
     /// [`PeriodicSpline::locate_wrapped`] gives them: splines on the same knots (the two
     /// coordinates of a loop) share one lookup.
     #[inline]
-    pub fn eval_in(&self, i: usize, a: f64) -> SplinePoint {
+    pub(crate) fn eval_in(&self, i: usize, a: f64) -> SplinePoint {
         let [c0, c1, c2, c3] = self.coeffs[i];
         SplinePoint {
             value: c0 + a * (c1 + a * (c2 + a * c3)),
@@ -82,7 +82,7 @@ impl PeriodicSpline {
     /// `[0, period)` (for a spline whose first knot is 0: `t` wrapped, so one remainder serves
     /// the lookup and the caller's own wrap).
     #[inline]
-    pub fn locate_wrapped(&self, t: f64) -> (usize, f64, f64) {
+    pub(crate) fn locate_wrapped(&self, t: f64) -> (usize, f64, f64) {
         let t0 = self.knots[0];
         let mut u = (t - t0) % self.period;
         if u < 0.0 {

@@ -253,6 +253,17 @@ mod tests {
         SmoothLoop::through(&pts)
     }
 
+    /// `at` wraps s with the splines' own lookup; `ReferenceLine::road_wrapped` relies on that
+    /// being `wrap` to the bit, past either end of the lap too.
+    #[wasm_bindgen_test(unsupported = test)]
+    fn the_wrapped_s_of_a_point_is_wrap_to_the_bit() {
+        let line = circle(100.0, 40);
+        let l = line.length();
+        for s in [-2.0 * l - 0.3, -l, -1e-17, -0.0, 0.0, 1e-9, 0.5 * l, l - 1e-9, l, 3.7 * l] {
+            assert_eq!(line.at(s).s.to_bits(), line.wrap(s).to_bits(), "s = {s}");
+        }
+    }
+
     #[wasm_bindgen_test(unsupported = test)]
     fn circle_curvature_within_a_tenth_of_a_percent() {
         let c = circle(50.0, 120);

@@ -101,19 +101,13 @@ impl ReferenceLine {
 
     /// Road data at arc length `s` (any real; wrapped), linear between table rows.
     pub fn road(&self, s: f64) -> RoadPoint {
-        self.road_in_lap(self.line.wrap(s))
+        self.road_wrapped(self.line.wrap(s))
     }
 
     /// [`ReferenceLine::road`] at an `s` already wrapped into [0, lap length] (a
-    /// [`crate::geometry::LinePoint`]'s), m: the same result without a second remainder.
+    /// [`crate::geometry::LinePoint`]'s, which is [`SmoothLoop::wrap`]'s to the bit), m: the
+    /// same result without a second remainder.
     pub fn road_wrapped(&self, s: f64) -> RoadPoint {
-        // Wrapping is the identity below the lap length; only s = length itself (a negative s
-        // that wrapped by rounding) needs it.
-        self.road_in_lap(if s < self.length() { s } else { self.line.wrap(s) })
-    }
-
-    /// Road data at `s` in [0, lap length), m.
-    fn road_in_lap(&self, s: f64) -> RoadPoint {
         let u = s / self.step;
         let n = self.table.len();
         let i = (u as usize).min(n - 1);
