@@ -301,10 +301,22 @@ fn a_headway_speed_raises_the_proximity_term_behind_a_fast_car() {
     let (a, b) = (plan(&plain), plan(&headway));
     assert_eq!(a.candidates.count, b.candidates.count);
     let proximity = |p: &planner::Plan, c: usize| p.candidates.terms[c].proximity;
-    let feasible = (0..a.candidates.count).filter(|&c| a.candidates.failure[c].is_none());
-    let mut ratios: Vec<f64> = feasible.map(|c| proximity(&b, c) / proximity(&a, c).max(1e-300)).collect();
+    let feasible: Vec<usize> =
+        (0..a.candidates.count).filter(|&c| a.candidates.failure[c].is_none()).collect();
+    for &c in &feasible {
+        assert!(
+            proximity(&b, c) >= proximity(&a, c),
+            "candidate {c}: {} -> {}",
+            proximity(&a, c),
+            proximity(&b, c)
+        );
+    }
+    let mut ratios: Vec<f64> = feasible
+        .iter()
+        .filter(|&&c| proximity(&a, c) > 0.0)
+        .map(|&c| proximity(&b, c) / proximity(&a, c))
+        .collect();
     ratios.sort_by(f64::total_cmp);
-    assert!(ratios[0] >= 1.0, "a proximity term fell: ratio {}", ratios[0]);
     let median = ratios[ratios.len() / 2];
     assert!(median > 10.0, "median ratio {median} (18 when written)");
 }
