@@ -30,6 +30,20 @@ mod bench {
                     .chosen
                 })
             });
+            // The same cycle working out only what the choice needs (no previous plan here, so
+            // the bound starts infinite and tightens group by group).
+            let request = planner::PlanRequest {
+                reference: &reference,
+                vehicle: &vehicle,
+                config: &config,
+                start: &ego,
+                opponents: std::slice::from_ref(&prediction),
+                weights: &WeightSet::NR,
+                continuation: None,
+            };
+            c.bench_function(&format!("{name}, choice only"), |b| {
+                b.iter(|| planner::plan_detailed(&request, planner::Detail::Choice).chosen)
+            });
         }
         // Baseline measured in the same run: evaluating the reference line at 1200 stations,
         // the part of a cycle no candidate count can avoid.

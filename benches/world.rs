@@ -1,6 +1,7 @@
 //! One World step (0.35 s) with two planning cars: the ego (NR) 30 m behind a reactive
-//! opponent on the shipped Yas Marina layout; plus a single planning cycle in the same run as
-//! the baseline. Native only.
+//! opponent on the shipped Yas Marina layout, as simulations run it and with the ego's whole
+//! fan worked out as the page runs it; plus a single planning cycle in the same run as the
+//! baseline. Native only.
 
 #[cfg(not(target_arch = "wasm32"))]
 mod bench {
@@ -29,6 +30,12 @@ mod bench {
         }
         c.bench_function("world step, 2 planning cars (ego NR + reactive opponent)", |b| {
             b.iter_batched(|| warm.clone(), |mut w| w.step(), BatchSize::SmallInput)
+        });
+        // As the page runs it: the ego's whole fan worked out for drawing.
+        let mut shown = warm.clone();
+        shown.show_candidates(true);
+        c.bench_function("world step, ego candidates shown", |b| {
+            b.iter_batched(|| shown.clone(), |mut w| w.step(), BatchSize::SmallInput)
         });
         let (ego, prediction) =
             fixture::one_opponent_ahead(&setup.ego_reference, &setup.ego_vehicle, &setup.config);

@@ -98,7 +98,14 @@ impl TermCosts {
 
     /// Σ wᵢ·Cᵢ.
     pub fn weighted(&self, w: &WeightSet) -> f64 {
-        self.as_array().iter().zip(w.as_array()).map(|(c, w)| c * w).sum()
+        TermCosts::weighted_array(self.as_array(), w.as_array())
+    }
+
+    /// Σ wᵢ·Cᵢ of terms and weights in the paper's order, summed in that order (the planner's
+    /// pruning relies on computing every total this one way).
+    #[inline(always)]
+    pub fn weighted_array(terms: [f64; 5], w: [f64; 5]) -> f64 {
+        terms.iter().zip(w).map(|(c, w)| c * w).sum()
     }
 }
 

@@ -16,7 +16,7 @@ use super::lane_exp;
 use super::lanes::{self, Coefficients, LANES, Lanes};
 use super::limits::Limits;
 use super::sampling::Group;
-use super::{Candidates, Check, Failure, Prediction, ReferenceLine};
+use super::{Candidates, Check, Failure, Prediction, ReferenceLine, WeightSet};
 use crate::vehicle::Vehicle;
 
 /// A proximity factor below this adds nothing measurable to any cost.
@@ -152,40 +152,72 @@ fn prepare(ws: &mut Workspace, inputs: &PlanInputs, group: &Group) {
     }
 }
 
-/// Evaluates every candidate of `group` and appends it to `out`, using `ws` for scratch.
+/// Branch and bound for [`super::Detail::Choice`]: a lane stops once its weighted cost so far
+/// exceeds `bound`.
+#[derive(Clone, Copy)]
+pub struct Prune<'a> {
+    /// The cheapest feasible total found so far.
+    pub bound: f64,
+    /// The weights the totals are made with.
+    pub weights: &'a WeightSet,
+}
+
+/// Evaluates every candidate of `group` and appends it to `out`, using `ws` for scratch; with
+/// `prune`, lanes whose cost so far exceeds its bound stop early and are marked skipped.
 ///
 /// On x86_64 processors with AVX2 the same code is compiled a second time for 4-wide f64 and
 /// chosen at run time (the binary still runs on any x86_64). Enabling AVX2 does not enable FMA
 /// and Rust never contracts a multiply and an add on its own, so both versions do the same IEEE
 /// operations and give bit-identical results (wasm32 and other targets use the portable one).
-pub fn evaluate(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, out: &mut Candidates) {
+pub fn evaluate(
+    ws: &mut Workspace,
+    inputs: &PlanInputs,
+    group: &Group,
+    prune: Option<Prune>,
+    out: &mut Candidates,
+) {
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor supports AVX2, as just detected.
-        return unsafe { evaluate_avx2(ws, inputs, group, out) };
+        return unsafe { evaluate_avx2(ws, inputs, group, prune, out) };
     }
-    evaluate_portable(ws, inputs, group, out)
+    evaluate_portable(ws, inputs, group, prune, out)
 }
 
 /// [`evaluate`] compiled with AVX2; callable only where the processor has it.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn evaluate_avx2(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, out: &mut Candidates) {
-    evaluate_portable(ws, inputs, group, out)
+fn evaluate_avx2(
+    ws: &mut Workspace,
+    inputs: &PlanInputs,
+    group: &Group,
+    prune: Option<Prune>,
+    out: &mut Candidates,
+) {
+    evaluate_portable(ws, inputs, group, prune, out)
 }
 
 /// [`evaluate`] for the processor's baseline features; always inlined, so [`evaluate_avx2`]
 /// compiles its own copy with AVX2.
 #[inline(always)]
-fn evaluate_portable(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, out: &mut Candidates) {
+fn evaluate_portable(
+    ws: &mut Workspace,
+    inputs: &PlanInputs,
+    group: &Group,
+    prune: Option<Prune>,
+    out: &mut Candidates,
+) {
     let PlanInputs { vehicle, times, opponents, scales, .. } = *inputs;
     prepare(ws, inputs, group);
     let horizon = times[times.len() - 1];
     let count = opponents.len();
     ws.n.resize(times.len(), [0.0; LANES]);
+    // An infinite bound prunes nothing, so it is not tested at all.
+    let prune = prune.filter(|p| p.bound < f64::INFINITY);
     for chunk in group.lat.chunks(LANES) {
         let coeffs = Coefficients::new(chunk);
         let mut acc = Accumulator::new(chunk.len());
+        let mut skipped = [false; LANES];
         for (k, (st, sh)) in ws.stations.iter().zip(&ws.shared).enumerate() {
             let lat = coeffs.eval(st.t);
             ws.n[k] = lat[0];
@@ -193,6 +225,9 @@ fn evaluate_portable(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, out
             if acc.alive.iter().any(|&a| a != 0) {
                 let near = &ws.opponents[k * count..(k + 1) * count];
                 point(st, sh, k, &lat, vehicle, &ws.limits, near, scales, horizon, &mut acc);
+                if let Some(p) = prune {
+                    acc.prune(p, &mut skipped);
+                }
             }
         }
         // Written once, candidate-major, straight into the reserved vectors.
@@ -201,6 +236,7 @@ fn evaluate_portable(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, out
             out.x.extend(stations.clone().map(|(st, n)| st.pos.x + st.normal.x * n[j]));
             out.y.extend(stations.map(|(st, n)| st.pos.y + st.normal.y * n[j]));
             out.failure.push(acc.failure[j]);
+            out.skipped.push(skipped[j]);
             let t = &acc.terms;
             out.terms.push(TermCosts {
                 raceline: t[0][j],
@@ -234,6 +270,22 @@ impl Accumulator {
             alive: std::array::from_fn(|i| u64::from(i < used)),
             failure: [None; LANES],
             terms: [[0.0; LANES]; 5],
+        }
+    }
+
+    /// Stops (and marks in `skipped`) every live lane whose weighted cost so far exceeds the
+    /// bound. The sums only grow and are weighted in the order of [`TermCosts::weighted`], so a
+    /// lane stopped here ends above the bound too, and one that ends equal to it (a tie the
+    /// lowest index wins) is never stopped.
+    #[inline(always)]
+    fn prune(&mut self, prune: Prune, skipped: &mut [bool; LANES]) {
+        let w = prune.weights.as_array();
+        for (i, (alive, skipped)) in self.alive.iter_mut().zip(skipped).enumerate() {
+            let terms = std::array::from_fn(|j| self.terms[j][i]);
+            if *alive != 0 && TermCosts::weighted_array(terms, w) > prune.bound {
+                *alive = 0;
+                *skipped = true;
+            }
         }
     }
 }

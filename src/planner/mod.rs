@@ -204,12 +204,25 @@ pub struct Candidates {
     pub failure: Vec<Option<Failure>>,
     /// Unweighted integrated cost terms per candidate.
     pub terms: Vec<TermCosts>,
-    /// Weighted total cost per candidate (infinite for infeasible ones).
+    /// Weighted total cost per candidate (infinite for infeasible and skipped ones).
     pub total: Vec<f64>,
+    /// Per candidate: its evaluation stopped early because its cost so far already exceeded
+    /// the cheapest feasible candidate's (only with [`Detail::Choice`]). Its terms are then
+    /// partial sums, `failure` only covers the points before it stopped, and its total is
+    /// infinite; it can never have been the cheapest.
+    pub skipped: Vec<bool>,
     /// Longitudinal polynomial s(t) per candidate.
     pub lon: Vec<Polynomial>,
     /// Lateral polynomial n(t) per candidate.
     pub lat: Vec<Polynomial>,
+}
+
+impl Candidates {
+    /// Whether candidate `c` was skipped (see [`Candidates::skipped`]; false where that is
+    /// shorter, as in candidates built by hand).
+    pub fn is_skipped(&self, c: usize) -> bool {
+        self.skipped.get(c).copied().unwrap_or(false)
+    }
 }
 
 /// The result of one planning cycle.
@@ -231,9 +244,10 @@ impl Plan {
         FrenetState::along(&self.candidates.lon[self.chosen], &self.candidates.lat[self.chosen], t)
     }
 
-    /// Number of feasible candidates.
+    /// Number of feasible candidates (with [`Detail::Choice`]: of those evaluated to the end).
     pub fn feasible(&self) -> usize {
-        self.candidates.failure.iter().filter(|f| f.is_none()).count()
+        let c = &self.candidates;
+        (0..c.failure.len()).filter(|&i| c.failure[i].is_none() && !c.is_skipped(i)).count()
     }
 
     /// The chosen trajectory from `elapsed` (s) on, for the next plan to start from (see
@@ -265,6 +279,21 @@ pub struct Continuation {
     pub lat: Polynomial,
 }
 
+/// How much of every candidate a plan works out.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Detail {
+    /// Every candidate to its end: all checks and terms, for drawing and explaining the fan.
+    #[default]
+    Full,
+    /// Only what the choice needs: a candidate stops being evaluated once its cost so far
+    /// exceeds the cheapest feasible candidate found so far (branch and bound), and the group
+    /// holding the previous plan's continuation, usually close to the cheapest, goes first. The
+    /// costs only grow along a candidate, so the chosen candidate, its terms and its total are
+    /// the same bits as with [`Detail::Full`]; a plan with no feasible candidate skips none, so
+    /// the fallback is the same too.
+    Choice,
+}
+
 /// Plans from `start` against `opponents` with `weights` (one full cycle), with no previous plan
 /// (the first step).
 pub fn plan(
@@ -289,6 +318,32 @@ pub fn plan_continuing(
     weights: &WeightSet,
     continuation: Option<&Continuation>,
 ) -> Plan {
+    let inputs = PlanRequest { reference, vehicle, config, start, opponents, weights, continuation };
+    plan_detailed(&inputs, Detail::Full)
+}
+
+/// Everything one plan is made from (see [`plan_continuing`]).
+#[derive(Clone, Copy)]
+pub struct PlanRequest<'a> {
+    /// The reference line.
+    pub reference: &'a ReferenceLine,
+    /// The planning car.
+    pub vehicle: &'a Vehicle,
+    /// Grid, horizon and cost scalings.
+    pub config: &'a PlannerConfig,
+    /// The start state.
+    pub start: &'a FrenetState,
+    /// The opponents' predictions on the plan's time grid.
+    pub opponents: &'a [Prediction],
+    /// The cost weights.
+    pub weights: &'a WeightSet,
+    /// The previous plan's continuation, if any.
+    pub continuation: Option<&'a Continuation>,
+}
+
+/// Plans as [`plan_continuing`], working out each candidate as far as `detail` asks.
+pub fn plan_detailed(request: &PlanRequest, detail: Detail) -> Plan {
+    let PlanRequest { reference, vehicle, config, start, opponents, weights, continuation } = *request;
     let times = config.times();
     let ends = sampling::end_states(reference, vehicle, config, start, continuation);
     // Every vector is sized once, so no group reallocates (and copies) one.
@@ -302,17 +357,25 @@ pub fn plan_continuing(
         total: Vec::with_capacity(count),
         lon: Vec::with_capacity(count),
         lat: Vec::with_capacity(count),
+        skipped: Vec::with_capacity(count),
         ..Candidates::default()
     };
     let scales = config.costs;
     let mut workspace = group::Workspace::new(vehicle);
     let inputs = group::PlanInputs { reference, vehicle, times: &times, opponents, scales: &scales };
-    for group in &ends {
-        group::evaluate(&mut workspace, &inputs, group, &mut candidates);
+    match detail {
+        Detail::Full => {
+            for group in &ends {
+                group::evaluate(&mut workspace, &inputs, group, None, &mut candidates);
+            }
+        }
+        Detail::Choice => {
+            evaluate_for_choice(&mut workspace, &inputs, &ends, continuation, weights, &mut candidates)
+        }
     }
     candidates.count = candidates.lon.len();
     for c in 0..candidates.count {
-        candidates.total[c] = if candidates.failure[c].is_none() {
+        candidates.total[c] = if candidates.failure[c].is_none() && !candidates.is_skipped(c) {
             candidates.terms[c].weighted(weights)
         } else {
             f64::INFINITY
@@ -328,11 +391,54 @@ pub fn plan_continuing(
     Plan { chosen, fallback, candidates, weights: *weights }
 }
 
+/// The groups of [`Detail::Choice`], appended to `out` in the order of `groups` (so indices are
+/// those of [`Detail::Full`]), evaluated against the cheapest feasible total found so far. The
+/// continuation's group (the last) goes first, into its own buffer, to give a tight bound early.
+fn evaluate_for_choice(
+    workspace: &mut group::Workspace,
+    inputs: &group::PlanInputs,
+    groups: &[sampling::Group],
+    continuation: Option<&Continuation>,
+    weights: &WeightSet,
+    out: &mut Candidates,
+) {
+    let mut bound = f64::INFINITY;
+    let mut run = |group: &sampling::Group, bound: &mut f64, into: &mut Candidates| {
+        let first = into.failure.len();
+        group::evaluate(workspace, inputs, group, Some(group::Prune { bound: *bound, weights }), into);
+        for c in first..into.failure.len() {
+            if into.failure[c].is_none() && !into.is_skipped(c) {
+                *bound = bound.min(into.terms[c].weighted(weights));
+            }
+        }
+    };
+    let (rest, last) = match (continuation, groups.split_last()) {
+        (Some(_), Some((last, rest))) => (rest, Some(last)),
+        _ => (groups, None),
+    };
+    let mut tail = Candidates { points: out.points, ..Candidates::default() };
+    if let Some(last) = last {
+        run(last, &mut bound, &mut tail);
+    }
+    for group in rest {
+        run(group, &mut bound, out);
+    }
+    out.x.extend_from_slice(&tail.x);
+    out.y.extend_from_slice(&tail.y);
+    out.failure.extend_from_slice(&tail.failure);
+    out.terms.extend_from_slice(&tail.terms);
+    out.total.extend_from_slice(&tail.total);
+    out.lon.extend_from_slice(&tail.lon);
+    out.lat.extend_from_slice(&tail.lat);
+    out.skipped.extend_from_slice(&tail.skipped);
+}
+
 /// The cheapest feasible candidate (lowest index on ties, for determinism).
 fn cheapest_feasible(candidates: &Candidates) -> Option<usize> {
     let mut best: Option<usize> = None;
     for c in 0..candidates.count {
-        if candidates.failure[c].is_none() && best.is_none_or(|b| candidates.total[c] < candidates.total[b]) {
+        let open = candidates.failure[c].is_none() && !candidates.is_skipped(c);
+        if open && best.is_none_or(|b| candidates.total[c] < candidates.total[b]) {
             best = Some(c);
         }
     }

@@ -3,7 +3,9 @@
 use super::collision::Footprint;
 use super::scenario::OpponentKind;
 use super::setup::Setup;
-use crate::planner::{self, Continuation, FrenetState, Plan, Prediction, ReferenceLine, WeightSet};
+use crate::planner::{
+    self, Continuation, Detail, FrenetState, Plan, PlanRequest, Prediction, ReferenceLine, WeightSet,
+};
 use crate::vehicle::Vehicle;
 
 /// How planning cars predict the others.
@@ -136,18 +138,20 @@ impl Car {
         libm::hypot(0.5 * self.length_m, 0.5 * self.width_m)
     }
 
-    /// Plans the current step against `predictions` (ignored by a non-reactive car).
-    pub fn replan(&mut self, setup: &Setup, predictions: &[Prediction]) {
+    /// Plans the current step against `predictions` (ignored by a non-reactive car), working
+    /// out its candidates as far as `detail` asks.
+    pub fn replan(&mut self, setup: &Setup, predictions: &[Prediction], detail: Detail) {
         let predictions = if self.reactive() { predictions } else { &[] };
-        self.plan = Some(planner::plan_continuing(
-            self.reference(setup),
-            self.vehicle(setup),
-            &setup.config,
-            &self.state,
-            predictions,
-            &self.weights,
-            self.continuation.as_ref(),
-        ));
+        let request = PlanRequest {
+            reference: self.reference(setup),
+            vehicle: self.vehicle(setup),
+            config: &setup.config,
+            start: &self.state,
+            opponents: predictions,
+            weights: &self.weights,
+            continuation: self.continuation.as_ref(),
+        };
+        self.plan = Some(planner::plan_detailed(&request, detail));
     }
 
     /// Moves `dt` s along its plan.

@@ -13,7 +13,7 @@ use super::scenario::{Mode, OpponentKind, OpponentStart, Scenario};
 use super::selector::WeightSelector;
 use super::setup::Setup;
 use super::trace::TraceRow;
-use crate::planner::{FrenetState, PLANNING_STEP_S, Prediction, WeightSet};
+use crate::planner::{Detail, FrenetState, PLANNING_STEP_S, Prediction, WeightSet};
 use crate::rng::Rng;
 
 /// Longest interval between two contact checks, s.
@@ -127,6 +127,8 @@ pub struct World {
     ego_planned: bool,
     /// Steps after which the scenario ends ([`End::StepLimit`]).
     step_limit: usize,
+    /// How far the ego's candidates are worked out (see [`World::show_candidates`]).
+    ego_detail: Detail,
 }
 
 impl World {
@@ -209,6 +211,7 @@ impl World {
             driven,
             ego_planned: false,
             step_limit: MAX_STEPS,
+            ego_detail: Detail::Choice,
             setup,
         };
         for (i, o) in scenario.opponents.iter().enumerate() {
@@ -274,13 +277,27 @@ impl World {
         self.step_limit
     }
 
+    /// With `true`, the ego's plans work out every candidate ([`Detail::Full`]) so its whole
+    /// fan can be drawn and explained, and its current plan is made again that way; with
+    /// `false` (the default) every car plans with [`Detail::Choice`], which stops hopeless
+    /// candidates early. The chosen trajectories, and so the run and its digest, are the same
+    /// either way.
+    pub fn show_candidates(&mut self, on: bool) {
+        self.ego_detail = if on { Detail::Full } else { Detail::Choice };
+        if on && self.cars[0].plan.is_some() {
+            let predictions = self.predictions_for(0);
+            let setup = Arc::clone(&self.setup);
+            self.cars[0].replan(&setup, &predictions, self.ego_detail);
+        }
+    }
+
     /// Uses `weights` for the ego from now on and plans its current step again (in a
     /// [`World::driven`] world: the caller's action for the coming step).
     pub fn set_ego_weights(&mut self, weights: WeightSet) {
         self.cars[0].weights = weights;
         let predictions = self.predictions_for(0);
         let setup = Arc::clone(&self.setup);
-        self.cars[0].replan(&setup, &predictions);
+        self.cars[0].replan(&setup, &predictions, self.ego_detail);
         self.ego_planned = true;
     }
 
@@ -494,8 +511,10 @@ impl World {
         }
         let setup = Arc::clone(&self.setup);
         let skip = usize::from(self.driven);
+        let ego_detail = self.ego_detail;
         for (car, predictions) in self.cars.iter_mut().zip(&predictions).skip(skip) {
-            car.replan(&setup, predictions);
+            let detail = if matches!(car.role, Role::Ego) { ego_detail } else { Detail::Choice };
+            car.replan(&setup, predictions, detail);
         }
         self.ego_planned = !self.driven;
     }

@@ -56,6 +56,8 @@ impl Race {
         };
         // For the trace export (a lap is about 450 steps of one row per car: ~100 kB).
         world.record_trace();
+        // The page draws and explains the ego's whole fan.
+        world.show_candidates(true);
         let mut race = Race {
             scenario,
             world,
