@@ -85,6 +85,11 @@ fn choice_picks_the_same_candidate_as_full_to_the_bit() {
         assert_eq!(choice.fallback, full.fallback, "case {case}");
         assert_eq!(c.total[choice.chosen].to_bits(), f.total[full.chosen].to_bits(), "case {case}");
         assert_eq!(c.count, f.count);
+        let span = |k: usize| k * f.points..(k + 1) * f.points;
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&c.x[span(choice.chosen)]), bits(&f.x[span(full.chosen)]), "case {case}");
+        assert_eq!(bits(&c.y[span(choice.chosen)]), bits(&f.y[span(full.chosen)]), "case {case}");
+        assert_eq!((c.x.len(), c.y.len()), (f.x.len(), f.y.len()));
         assert!(f.skipped.iter().all(|&s| !s), "case {case}: Full skips nothing");
         for i in 0..f.count {
             if c.is_skipped(i) {

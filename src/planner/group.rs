@@ -64,6 +64,8 @@ pub struct Workspace {
     opponents: Vec<Opponent>,
     /// `n[k]`: the lateral offset of every lane of the current chunk at station k, m.
     n: Vec<Lanes>,
+    /// How far outside the clearance the group's first lateral candidate starts, m.
+    start_excess: f64,
     /// The vehicle's limits, prepared.
     limits: Limits,
 }
@@ -76,6 +78,7 @@ impl Workspace {
             shared: Vec::new(),
             opponents: Vec::new(),
             n: Vec::new(),
+            start_excess: 0.0,
             limits: Limits::new(vehicle),
         }
     }
@@ -107,24 +110,33 @@ pub struct PlanInputs<'a> {
     pub scales: &'a CostScales,
 }
 
-/// Everything about the group that does not depend on the lateral candidate, into `ws`.
-fn prepare(ws: &mut Workspace, inputs: &PlanInputs, group: &Group) {
+/// Starts a group in `ws`: no station prepared yet.
+fn begin(ws: &mut Workspace) {
+    ws.stations.clear();
+    ws.shared.clear();
+    ws.opponents.clear();
+}
+
+/// Everything about stations up to `k` (inclusive) that does not depend on the lateral
+/// candidate, into `ws`, if not there yet. Stations are prepared as the lanes reach them, so a
+/// group whose lanes all stop early never looks up the reference line beyond that point.
+fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) {
     let PlanInputs { reference, vehicle, times, opponents, scales } = *inputs;
     let horizon = times[times.len() - 1];
     let dt = horizon / (times.len() - 1) as f64;
     let lap = reference.length();
-    ws.stations.clear();
-    ws.stations.extend(times.iter().map(|&t| Station::new(reference, &group.lon, t)));
     let clearance = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M;
-    let start_excess = group
-        .lat
-        .first()
-        .map_or(0.0, |lat| evaluate::track_excess(lat.eval(0.0)[0], &ws.stations[0].road, clearance));
-    ws.shared.clear();
-    ws.opponents.clear();
     let last = times.len() - 1;
-    for (k, st) in ws.stations.iter().enumerate() {
-        let recovery = evaluate::recovery_band(start_excess, st.t, horizon);
+    while ws.stations.len() <= k {
+        let k = ws.stations.len();
+        let st = Station::new(reference, &group.lon, times[k]);
+        if k == 0 {
+            ws.start_excess = group
+                .lat
+                .first()
+                .map_or(0.0, |lat| evaluate::track_excess(lat.eval(0.0)[0], &st.road, clearance));
+        }
+        let recovery = evaluate::recovery_band(ws.start_excess, st.t, horizon);
         let band = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M - recovery;
         let soon = st.t.max(0.1);
         ws.shared.push(Shared {
@@ -149,6 +161,7 @@ fn prepare(ws: &mut Workspace, inputs: &PlanInputs, group: &Group) {
                 reach_n: 0.5 * (vehicle.width_m + opp.width_m) + scales.collision_margin_m,
             }
         }));
+        ws.stations.push(st);
     }
 }
 
@@ -208,7 +221,7 @@ fn evaluate_portable(
     out: &mut Candidates,
 ) {
     let PlanInputs { vehicle, times, opponents, scales, .. } = *inputs;
-    prepare(ws, inputs, group);
+    begin(ws);
     let horizon = times[times.len() - 1];
     let count = opponents.len();
     ws.n.resize(times.len(), [0.0; LANES]);
@@ -218,23 +231,41 @@ fn evaluate_portable(
         let coeffs = Coefficients::new(chunk);
         let mut acc = Accumulator::new(chunk.len());
         let mut skipped = [false; LANES];
-        for (k, (st, sh)) in ws.stations.iter().zip(&ws.shared).enumerate() {
+        for (k, &t) in times.iter().enumerate() {
+            // Failed lanes only need n for their points; once all have failed, so does the chunk.
+            if acc.alive.iter().all(|&a| a == 0) {
+                if prune.is_some() {
+                    break;
+                }
+                ws.n[k] = coeffs.eval(t)[0];
+                continue;
+            }
+            prepare_to(ws, inputs, group, k);
+            let (st, sh) = (&ws.stations[k], &ws.shared[k]);
             let lat = coeffs.eval(st.t);
             ws.n[k] = lat[0];
-            // Failed lanes only need n for their points; once all have failed, so does the chunk.
-            if acc.alive.iter().any(|&a| a != 0) {
-                let near = &ws.opponents[k * count..(k + 1) * count];
-                point(st, sh, k, &lat, vehicle, &ws.limits, near, scales, horizon, &mut acc);
-                if let Some(p) = prune {
-                    acc.prune(p, &mut skipped);
-                }
+            let near = &ws.opponents[k * count..(k + 1) * count];
+            point(st, sh, k, &lat, vehicle, &ws.limits, near, scales, horizon, &mut acc);
+            if let Some(p) = prune {
+                acc.prune(p, &mut skipped);
             }
         }
-        // Written once, candidate-major, straight into the reserved vectors.
+        if prune.is_none() {
+            // Every point of every candidate, for drawing the fan.
+            prepare_to(ws, inputs, group, times.len() - 1);
+        }
+        // Written once, candidate-major, straight into the reserved vectors. When pruning, only
+        // the candidates that ran to their end have points (the others are NaN): nothing reads
+        // the others', and their stations may never have been prepared.
         for j in 0..chunk.len() {
-            let stations = ws.stations.iter().zip(&ws.n);
-            out.x.extend(stations.clone().map(|(st, n)| st.pos.x + st.normal.x * n[j]));
-            out.y.extend(stations.map(|(st, n)| st.pos.y + st.normal.y * n[j]));
+            if prune.is_none() || acc.alive[j] != 0 {
+                let stations = ws.stations.iter().zip(&ws.n);
+                out.x.extend(stations.clone().map(|(st, n)| st.pos.x + st.normal.x * n[j]));
+                out.y.extend(stations.map(|(st, n)| st.pos.y + st.normal.y * n[j]));
+            } else {
+                out.x.resize(out.x.len() + times.len(), f64::NAN);
+                out.y.resize(out.y.len() + times.len(), f64::NAN);
+            }
             out.failure.push(acc.failure[j]);
             out.skipped.push(skipped[j]);
             let t = &acc.terms;

@@ -1,9 +1,10 @@
-//! `overtake bench planner [--grid LxS] [--relative] [--track FILE] [--runs N] [--json]`: times
-//! one full planning cycle (ego on the raceline, one slower opponent 30 m ahead), repeated.
+//! `overtake bench planner [--grid LxS] [--relative] [--pace] [--choice] [--track FILE] [--runs N]
+//! [--json]`: times one full planning cycle (ego on the raceline, one slower opponent 30 m ahead),
+//! repeated; `--choice` times the cycle as the simulator runs it ([`Detail::Choice`]).
 
 use std::time::Instant;
 
-use overtake::planner::{self, PlannerConfig, ReferenceLine, WeightSet, fixture};
+use overtake::planner::{self, Detail, PlanRequest, PlannerConfig, ReferenceLine, WeightSet, fixture};
 use overtake::track::Track;
 use overtake::vehicle::Vehicle;
 
@@ -11,7 +12,8 @@ use crate::args::{self, Spec};
 use crate::failure::Failure;
 use crate::inputs;
 
-const SPEC: Spec = Spec { options: &["grid", "track", "runs"], flags: &["relative", "pace", "json"] };
+const SPEC: Spec =
+    Spec { options: &["grid", "track", "runs"], flags: &["relative", "pace", "choice", "json"] };
 
 /// Runs `overtake bench <what>` with the arguments after `bench`.
 pub fn main(argv: &[String]) -> Result<(), Failure> {
@@ -45,7 +47,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         Some(_) => inputs::track(&parsed, "bench planner")?,
         None => default_track()?,
     };
-    let (micros, feasible) = time_cycles(&track, &config, runs)?;
+    let detail = if parsed.flag("choice") { Detail::Choice } else { Detail::Full };
+    let (micros, feasible) = time_cycles(&track, &config, detail, runs)?;
     let median = micros[runs / 2];
     let candidates = config.candidates();
     if parsed.flag("json") {
@@ -56,6 +59,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "cycle_us_min": micros[0],
             "per_candidate_ns": median * 1e3 / candidates as f64,
             "feasible": feasible,
+            "detail": if detail == Detail::Choice { "choice" } else { "full" },
             "runs": runs,
             "track": track.name(),
         });
@@ -72,23 +76,31 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
 }
 
 /// Times `runs` planning cycles of `config` on `track` (ego on the raceline, one slower opponent
-/// ahead): the cycle times in µs, sorted, and the feasible candidates of the last cycle.
-pub fn time_cycles(track: &Track, config: &PlannerConfig, runs: usize) -> Result<(Vec<f64>, usize), Failure> {
+/// ahead) worked out to `detail`: the cycle times in µs, sorted, and the feasible candidates of
+/// the last cycle (with [`Detail::Choice`]: of those evaluated to their end).
+pub fn time_cycles(
+    track: &Track,
+    config: &PlannerConfig,
+    detail: Detail,
+    runs: usize,
+) -> Result<(Vec<f64>, usize), Failure> {
     let vehicle = Vehicle::ego_preset();
     let reference = ReferenceLine::for_track(track, &vehicle).map_err(Failure::usage)?;
     let (ego, prediction) = fixture::one_opponent_ahead(&reference, &vehicle, config);
     let mut micros = Vec::with_capacity(runs);
     let mut feasible = 0;
     for _ in 0..runs.max(1) {
-        let started = Instant::now();
-        let plan = planner::plan(
-            &reference,
-            &vehicle,
+        let request = PlanRequest {
+            reference: &reference,
+            vehicle: &vehicle,
             config,
-            &ego,
-            std::slice::from_ref(&prediction),
-            &WeightSet::NR,
-        );
+            start: &ego,
+            opponents: std::slice::from_ref(&prediction),
+            weights: &WeightSet::NR,
+            continuation: None,
+        };
+        let started = Instant::now();
+        let plan = planner::plan_detailed(&request, detail);
         micros.push(started.elapsed().as_secs_f64() * 1e6);
         feasible = plan.feasible();
     }

@@ -6,7 +6,7 @@ use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
 
-use overtake::planner::PlannerConfig;
+use overtake::planner::{Detail, PlannerConfig};
 use overtake::results::{PlannerTiming, PolicyTiming, Runtime};
 use overtake::rl::synthetic::RACING_SPEC;
 use overtake::rl::{Policy, PolicyConfig};
@@ -125,7 +125,7 @@ pub fn measure(runs: usize, wasm_file: Option<&str>) -> Result<Runtime, Failure>
     let wasm = wasm_timings(wasm_file, runs)?;
     let mut planner = Vec::new();
     for (grid, config) in grids() {
-        let (micros, _) = bench::time_cycles(&track, &config, runs)?;
+        let (micros, _) = bench::time_cycles(&track, &config, Detail::Full, runs)?;
         let candidates = config.candidates();
         let wasm_us = wasm
             .as_ref()
