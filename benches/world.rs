@@ -37,6 +37,20 @@ mod bench {
         c.bench_function("world step, ego candidates shown", |b| {
             b.iter_batched(|| shown.clone(), |mut w| w.step(), BatchSize::SmallInput)
         });
+        // A stretch of the lap (steps 10-50: straight, braking zone, corners) rather than one
+        // state: how much a plan can skip depends on where the cars are.
+        c.bench_function("world, 40 steps from step 10, 2 planning cars", |b| {
+            b.iter_batched(
+                || warm.clone(),
+                |mut w| {
+                    for _ in 0..40 {
+                        w.step();
+                    }
+                    w
+                },
+                BatchSize::SmallInput,
+            )
+        });
         let (ego, prediction) =
             fixture::one_opponent_ahead(&setup.ego_reference, &setup.ego_vehicle, &setup.config);
         let name = format!("baseline: one planning cycle, {} candidates", setup.config.candidates());

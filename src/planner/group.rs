@@ -227,6 +227,11 @@ fn evaluate_portable(
     ws.n.resize(times.len(), [0.0; LANES]);
     // An infinite bound prunes nothing, so it is not tested at all.
     let prune = prune.filter(|p| p.bound < f64::INFINITY);
+    if prune.is_none() {
+        // Every point of every candidate is needed (for drawing the fan): all stations at once,
+        // which runs faster than one at a time between the lanes' points.
+        prepare_to(ws, inputs, group, times.len() - 1);
+    }
     for chunk in group.lat.chunks(LANES) {
         let coeffs = Coefficients::new(chunk);
         let mut acc = Accumulator::new(chunk.len());
@@ -240,7 +245,9 @@ fn evaluate_portable(
                 ws.n[k] = coeffs.eval(t)[0];
                 continue;
             }
-            prepare_to(ws, inputs, group, k);
+            if prune.is_some() {
+                prepare_to(ws, inputs, group, k);
+            }
             let (st, sh) = (&ws.stations[k], &ws.shared[k]);
             let lat = coeffs.eval(st.t);
             ws.n[k] = lat[0];
@@ -249,10 +256,6 @@ fn evaluate_portable(
             if let Some(p) = prune {
                 acc.prune(p, &mut skipped);
             }
-        }
-        if prune.is_none() {
-            // Every point of every candidate, for drawing the fan.
-            prepare_to(ws, inputs, group, times.len() - 1);
         }
         // Written once, candidate-major, straight into the reserved vectors. When pruning, only
         // the candidates that ran to their end have points (the others are NaN): nothing reads
