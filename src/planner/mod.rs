@@ -223,6 +223,34 @@ impl Candidates {
     pub fn is_skipped(&self, c: usize) -> bool {
         self.skipped.get(c).copied().unwrap_or(false)
     }
+
+    /// Whether candidate `c` passed every check at every point: feasible and not skipped.
+    pub fn is_open(&self, c: usize) -> bool {
+        self.failure[c].is_none() && !self.is_skipped(c)
+    }
+
+    /// Sets the total of every candidate from `first` on (Σ wᵢ·Cᵢ if open, else infinite) and
+    /// returns the cheapest of them (infinite if none is open).
+    fn weigh_from(&mut self, first: usize, weights: &WeightSet) -> f64 {
+        let mut cheapest = f64::INFINITY;
+        for c in first..self.failure.len() {
+            self.total[c] = if self.is_open(c) { self.terms[c].weighted(weights) } else { f64::INFINITY };
+            cheapest = cheapest.min(self.total[c]);
+        }
+        cheapest
+    }
+
+    /// Moves every candidate of `other` (with the same points per candidate) to the end.
+    fn append(&mut self, mut other: Candidates) {
+        self.x.append(&mut other.x);
+        self.y.append(&mut other.y);
+        self.failure.append(&mut other.failure);
+        self.terms.append(&mut other.terms);
+        self.total.append(&mut other.total);
+        self.skipped.append(&mut other.skipped);
+        self.lon.append(&mut other.lon);
+        self.lat.append(&mut other.lat);
+    }
 }
 
 /// The result of one planning cycle.
@@ -246,8 +274,7 @@ impl Plan {
 
     /// Number of feasible candidates (with [`Detail::Choice`]: of those evaluated to the end).
     pub fn feasible(&self) -> usize {
-        let c = &self.candidates;
-        (0..c.failure.len()).filter(|&i| c.failure[i].is_none() && !c.is_skipped(i)).count()
+        (0..self.candidates.failure.len()).filter(|&c| self.candidates.is_open(c)).count()
     }
 
     /// The chosen trajectory from `elapsed` (s) on, for the next plan to start from (see
@@ -368,19 +395,13 @@ pub fn plan_detailed(request: &PlanRequest, detail: Detail) -> Plan {
             for group in &ends {
                 group::evaluate(&mut workspace, &inputs, group, None, &mut candidates);
             }
+            candidates.weigh_from(0, weights);
         }
         Detail::Choice => {
             evaluate_for_choice(&mut workspace, &inputs, &ends, continuation, weights, &mut candidates)
         }
     }
     candidates.count = candidates.lon.len();
-    for c in 0..candidates.count {
-        candidates.total[c] = if candidates.failure[c].is_none() && !candidates.is_skipped(c) {
-            candidates.terms[c].weighted(weights)
-        } else {
-            f64::INFINITY
-        };
-    }
     let (chosen, fallback) = match cheapest_feasible(&candidates) {
         Some(c) => (c, None),
         None => (
@@ -392,8 +413,9 @@ pub fn plan_detailed(request: &PlanRequest, detail: Detail) -> Plan {
 }
 
 /// The groups of [`Detail::Choice`], appended to `out` in the order of `groups` (so indices are
-/// those of [`Detail::Full`]), evaluated against the cheapest feasible total found so far. The
-/// continuation's group (the last) goes first, into its own buffer, to give a tight bound early.
+/// those of [`Detail::Full`]) with their totals, each evaluated against the cheapest feasible
+/// total found before it. The continuation's group (the last) goes first, into its own buffer,
+/// to give a tight bound early.
 fn evaluate_for_choice(
     workspace: &mut group::Workspace,
     inputs: &group::PlanInputs,
@@ -406,11 +428,7 @@ fn evaluate_for_choice(
     let mut run = |group: &sampling::Group, bound: &mut f64, into: &mut Candidates| {
         let first = into.failure.len();
         group::evaluate(workspace, inputs, group, Some(group::Prune { bound: *bound, weights }), into);
-        for c in first..into.failure.len() {
-            if into.failure[c].is_none() && !into.is_skipped(c) {
-                *bound = bound.min(into.terms[c].weighted(weights));
-            }
-        }
+        *bound = bound.min(into.weigh_from(first, weights));
     };
     let (rest, last) = match (continuation, groups.split_last()) {
         (Some(_), Some((last, rest))) => (rest, Some(last)),
@@ -423,22 +441,14 @@ fn evaluate_for_choice(
     for group in rest {
         run(group, &mut bound, out);
     }
-    out.x.extend_from_slice(&tail.x);
-    out.y.extend_from_slice(&tail.y);
-    out.failure.extend_from_slice(&tail.failure);
-    out.terms.extend_from_slice(&tail.terms);
-    out.total.extend_from_slice(&tail.total);
-    out.lon.extend_from_slice(&tail.lon);
-    out.lat.extend_from_slice(&tail.lat);
-    out.skipped.extend_from_slice(&tail.skipped);
+    out.append(tail);
 }
 
 /// The cheapest feasible candidate (lowest index on ties, for determinism).
 fn cheapest_feasible(candidates: &Candidates) -> Option<usize> {
     let mut best: Option<usize> = None;
     for c in 0..candidates.count {
-        let open = candidates.failure[c].is_none() && !candidates.is_skipped(c);
-        if open && best.is_none_or(|b| candidates.total[c] < candidates.total[b]) {
+        if candidates.is_open(c) && best.is_none_or(|b| candidates.total[c] < candidates.total[b]) {
             best = Some(c);
         }
     }

@@ -89,16 +89,16 @@ pub fn time_cycles(
     let (ego, prediction) = fixture::one_opponent_ahead(&reference, &vehicle, config);
     let mut micros = Vec::with_capacity(runs);
     let mut feasible = 0;
+    let request = PlanRequest {
+        reference: &reference,
+        vehicle: &vehicle,
+        config,
+        start: &ego,
+        opponents: std::slice::from_ref(&prediction),
+        weights: &WeightSet::NR,
+        continuation: None,
+    };
     for _ in 0..runs.max(1) {
-        let request = PlanRequest {
-            reference: &reference,
-            vehicle: &vehicle,
-            config,
-            start: &ego,
-            opponents: std::slice::from_ref(&prediction),
-            weights: &WeightSet::NR,
-            continuation: None,
-        };
         let started = Instant::now();
         let plan = planner::plan_detailed(&request, detail);
         micros.push(started.elapsed().as_secs_f64() * 1e6);
