@@ -68,6 +68,10 @@ pub struct Workspace {
     start_excess: f64,
     /// The vehicle's limits, prepared.
     limits: Limits,
+    /// The order the group's lateral candidates run in, as indices into its `lat`.
+    order: Vec<usize>,
+    /// The whole raceline integral of each of the group's lateral candidates, m²·s.
+    raceline: Vec<f64>,
 }
 
 impl Workspace {
@@ -80,6 +84,8 @@ impl Workspace {
             n: Vec::new(),
             start_excess: 0.0,
             limits: Limits::new(vehicle),
+            order: Vec::new(),
+            raceline: Vec::new(),
         }
     }
 }
@@ -232,10 +238,46 @@ fn evaluate_portable(
         // which runs faster than one at a time between the lanes' points.
         prepare_to(ws, inputs, group, times.len() - 1);
     }
-    for chunk in group.lat.chunks(LANES) {
-        let coeffs = Coefficients::new(chunk);
-        let mut acc = Accumulator::new(chunk.len());
+    let (lanes, points) = (group.lat.len(), times.len());
+    let (first, first_point) = (out.failure.len(), out.x.len());
+    // Candidates are written in place, in their own order, whatever order the lanes run in.
+    out.x.resize(first_point + lanes * points, f64::NAN);
+    out.y.resize(first_point + lanes * points, f64::NAN);
+    out.failure.resize(first + lanes, None);
+    out.skipped.resize(first + lanes, false);
+    out.terms.resize(first + lanes, TermCosts::default());
+    let mut order = std::mem::take(&mut ws.order);
+    order.clear();
+    order.extend(0..lanes);
+    ws.raceline.clear();
+    if let Some(p) = prune {
+        // The raceline term depends on the lateral polynomial alone, so its whole integral is
+        // known before any point, and lanes that exceed the bound on it alone never start.
+        // Running them cheapest first puts those together, so whole chunks of them never run,
+        // and the lanes the bound stops later, as their other terms grow, end up together too.
+        for chunk in group.lat.chunks(LANES) {
+            let raceline = raceline_integral(&Coefficients::new(chunk), times);
+            ws.raceline.extend_from_slice(&raceline[..chunk.len()]);
+        }
+        let w = p.weights.as_array();
+        let beyond = |r: f64| TermCosts::weighted_array([r, 0.0, 0.0, 0.0, 0.0], w) > p.bound;
+        if ws.raceline.iter().any(|&r| beyond(r)) {
+            order.sort_by(|&a, &b| ws.raceline[a].total_cmp(&ws.raceline[b]));
+        }
+    }
+    for lanes_of in order.chunks(LANES) {
+        let mut polynomials = [group.lat[lanes_of[0]]; LANES];
+        for (p, &j) in polynomials.iter_mut().zip(lanes_of) {
+            *p = group.lat[j];
+        }
+        let coeffs = Coefficients::new(&polynomials[..lanes_of.len()]);
+        let mut acc = Accumulator::new(lanes_of.len());
         let mut skipped = [false; LANES];
+        let raceline: Option<Lanes> = prune.map(|p| {
+            let raceline = std::array::from_fn(|i| lanes_of.get(i).map_or(0.0, |&j| ws.raceline[j]));
+            acc.prune(p, &raceline, &mut skipped);
+            raceline
+        });
         for (k, &t) in times.iter().enumerate() {
             // Failed lanes only need n for their points; once all have failed, so does the chunk.
             if acc.alive.iter().all(|&a| a == 0) {
@@ -253,35 +295,37 @@ fn evaluate_portable(
             ws.n[k] = lat[0];
             let near = &ws.opponents[k * count..(k + 1) * count];
             point(st, sh, k, &lat, vehicle, &ws.limits, near, scales, horizon, &mut acc);
-            if let Some(p) = prune {
-                acc.prune(p, &mut skipped);
+            if let (Some(p), Some(raceline)) = (prune, &raceline) {
+                acc.prune(p, raceline, &mut skipped);
             }
         }
-        // Written once, candidate-major, straight into the reserved vectors. When pruning, only
-        // the candidates that ran to their end have points (the others are NaN): nothing reads
-        // the others', and their stations may never have been prepared.
-        for j in 0..chunk.len() {
-            if prune.is_none() || acc.alive[j] != 0 {
+        // When pruning, only the candidates that ran to their end have points (the others stay
+        // NaN): nothing reads the others', and their stations may never have been prepared.
+        for (i, &j) in lanes_of.iter().enumerate() {
+            let c = first + j;
+            if prune.is_none() || acc.alive[i] != 0 {
+                let at = first_point + j * points;
                 let stations = ws.stations.iter().zip(&ws.n);
-                out.x.extend(stations.clone().map(|(st, n)| st.pos.x + st.normal.x * n[j]));
-                out.y.extend(stations.map(|(st, n)| st.pos.y + st.normal.y * n[j]));
-            } else {
-                out.x.resize(out.x.len() + times.len(), f64::NAN);
-                out.y.resize(out.y.len() + times.len(), f64::NAN);
+                for ((x, y), (st, n)) in
+                    out.x[at..at + points].iter_mut().zip(&mut out.y[at..at + points]).zip(stations)
+                {
+                    *x = st.pos.x + st.normal.x * n[i];
+                    *y = st.pos.y + st.normal.y * n[i];
+                }
             }
-            out.failure.push(acc.failure[j]);
-            out.skipped.push(skipped[j]);
+            out.failure[c] = acc.failure[i];
+            out.skipped[c] = skipped[i];
             let t = &acc.terms;
-            out.terms.push(TermCosts {
-                raceline: t[0][j],
-                velocity: t[1][j],
-                acceleration: t[2][j],
-                proximity: t[3][j],
-                collision: t[4][j],
-            });
+            out.terms[c] = TermCosts {
+                raceline: t[0][i],
+                velocity: t[1][i],
+                acceleration: t[2][i],
+                proximity: t[3][i],
+                collision: t[4][i],
+            };
         }
     }
-    let lanes = group.lat.len();
+    ws.order = order;
     out.total.resize(out.total.len() + lanes, 0.0);
     out.lon.resize(out.lon.len() + lanes, group.lon);
     out.lat.extend_from_slice(&group.lat);
@@ -307,21 +351,41 @@ impl Accumulator {
         }
     }
 
-    /// Stops (and marks in `skipped`) every live lane whose weighted cost so far exceeds the
-    /// bound. The sums only grow and are weighted in the order of [`TermCosts::weighted`], so a
-    /// lane stopped here ends above the bound too, and one that ends equal to it (a tie the
-    /// lowest index wins) is never stopped.
+    /// Stops (and marks in `skipped`) every live lane whose weighted cost so far, with its whole
+    /// raceline integral `raceline` in place of the part summed so far, exceeds the bound. A
+    /// lane that passes every point ends with exactly that raceline integral, the other sums only
+    /// grow, and they are weighted in the order of [`TermCosts::weighted`], so a lane stopped
+    /// here ends above the bound too, and one that ends equal to it (a tie the lowest index wins)
+    /// is never stopped.
     #[inline(always)]
-    fn prune(&mut self, prune: Prune, skipped: &mut [bool; LANES]) {
+    fn prune(&mut self, prune: Prune, raceline: &Lanes, skipped: &mut [bool; LANES]) {
         let w = prune.weights.as_array();
         for (i, (alive, skipped)) in self.alive.iter_mut().zip(skipped).enumerate() {
-            let terms = std::array::from_fn(|j| self.terms[j][i]);
+            let terms = std::array::from_fn(|j| if j == 0 { raceline[i] } else { self.terms[j][i] });
             if *alive != 0 && TermCosts::weighted_array(terms, w) > prune.bound {
                 *alive = 0;
                 *skipped = true;
             }
         }
     }
+}
+
+/// ∫ c_rl dt of every lane over the whole horizon, with the same operations in the same order
+/// as [`point`] sums it for a lane that passes every point, so the two agree to the bit.
+#[inline(always)]
+fn raceline_integral(coeffs: &Coefficients, times: &[f64]) -> Lanes {
+    let last = times.len() - 1;
+    let horizon = times[last];
+    let dt = horizon / last as f64;
+    let mut sum = [0.0; LANES];
+    for (k, &t) in times.iter().enumerate() {
+        let w = if k == 0 || k == last { 0.5 * dt } else { dt };
+        let n = coeffs.value(t);
+        for i in 0..LANES {
+            sum[i] += w * n[i] * n[i] * t / horizon;
+        }
+    }
+    sum
 }
 
 /// One point of every lane: the five checks and, for the lanes still alive that pass them, the

@@ -38,6 +38,13 @@ impl Coefficients {
         Coefficients { c }
     }
 
+    /// n of every lane at `t`, the same bits as the first of [`Coefficients::eval`].
+    #[inline(always)]
+    pub fn value(&self, t: f64) -> Lanes {
+        let [c0, c1, c2, c3, c4, c5] = &self.c;
+        std::array::from_fn(|i| c0[i] + t * (c1[i] + t * (c2[i] + t * (c3[i] + t * (c4[i] + t * c5[i])))))
+    }
+
     /// n, ṅ, n̈ of every lane at `t`, as [`Polynomial::eval`] computes them.
     #[inline(always)]
     pub fn eval(&self, t: f64) -> [Lanes; 3] {
