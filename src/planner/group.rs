@@ -129,10 +129,8 @@ fn begin(ws: &mut Workspace) {
 fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) {
     let PlanInputs { reference, vehicle, times, opponents, scales } = *inputs;
     let horizon = times[times.len() - 1];
-    let dt = horizon / (times.len() - 1) as f64;
     let lap = reference.length();
     let clearance = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M;
-    let last = times.len() - 1;
     while ws.stations.len() <= k {
         let k = ws.stations.len();
         let st = Station::new(reference, &group.lon, times[k]);
@@ -151,7 +149,7 @@ fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) 
             right: clearance - st.road.w_right,
             hi: st.road.w_left - band,
             lo: band - st.road.w_right,
-            weight: if k == 0 || k == last { 0.5 * dt } else { dt },
+            weight: trapezoid_weight(k, times),
             soon2: soon * soon,
         });
         let fade = libm::exp(-scales.proximity_fade * (st.t / horizon) * (st.t / horizon));
@@ -250,7 +248,7 @@ fn evaluate_portable(
     order.clear();
     order.extend(0..lanes);
     ws.raceline.clear();
-    if let Some(p) = prune {
+    if prune.is_some() {
         // The raceline term depends on the lateral polynomial alone, so its whole integral is
         // known before any point, and lanes that exceed the bound on it alone never start.
         // Running them cheapest first puts those together, so whole chunks of them never run,
@@ -259,18 +257,10 @@ fn evaluate_portable(
             let raceline = raceline_integral(&Coefficients::new(chunk), times);
             ws.raceline.extend_from_slice(&raceline[..chunk.len()]);
         }
-        let w = p.weights.as_array();
-        let beyond = |r: f64| TermCosts::weighted_array([r, 0.0, 0.0, 0.0, 0.0], w) > p.bound;
-        if ws.raceline.iter().any(|&r| beyond(r)) {
-            order.sort_by(|&a, &b| ws.raceline[a].total_cmp(&ws.raceline[b]));
-        }
+        order.sort_by(|&a, &b| ws.raceline[a].total_cmp(&ws.raceline[b]));
     }
     for lanes_of in order.chunks(LANES) {
-        let mut polynomials = [group.lat[lanes_of[0]]; LANES];
-        for (p, &j) in polynomials.iter_mut().zip(lanes_of) {
-            *p = group.lat[j];
-        }
-        let coeffs = Coefficients::new(&polynomials[..lanes_of.len()]);
+        let coeffs = Coefficients::select(&group.lat, lanes_of);
         let mut acc = Accumulator::new(lanes_of.len());
         let mut skipped = [false; LANES];
         let raceline: Option<Lanes> = prune.map(|p| {
@@ -374,18 +364,31 @@ impl Accumulator {
 /// as [`point`] sums it for a lane that passes every point, so the two agree to the bit.
 #[inline(always)]
 fn raceline_integral(coeffs: &Coefficients, times: &[f64]) -> Lanes {
-    let last = times.len() - 1;
-    let horizon = times[last];
-    let dt = horizon / last as f64;
+    let horizon = times[times.len() - 1];
     let mut sum = [0.0; LANES];
     for (k, &t) in times.iter().enumerate() {
-        let w = if k == 0 || k == last { 0.5 * dt } else { dt };
+        let w = trapezoid_weight(k, times);
         let n = coeffs.value(t);
         for i in 0..LANES {
-            sum[i] += w * n[i] * n[i] * t / horizon;
+            sum[i] += raceline_cost(w, n[i], t, horizon);
         }
     }
     sum
+}
+
+/// The trapezoid weight of point `k` of the evenly spaced `times`, s.
+#[inline(always)]
+fn trapezoid_weight(k: usize, times: &[f64]) -> f64 {
+    let last = times.len() - 1;
+    let dt = times[last] / last as f64;
+    if k == 0 || k == last { 0.5 * dt } else { dt }
+}
+
+/// c_rl at lateral offset `n` (m) and time `t` (s), ramped in over `horizon` (s), times the
+/// point's trapezoid weight `w` (s), m²·s.
+#[inline(always)]
+fn raceline_cost(w: f64, n: f64, t: f64, horizon: f64) -> f64 {
+    w * n * n * t / horizon
 }
 
 /// One point of every lane: the five checks and, for the lanes still alive that pass them, the
@@ -446,7 +449,7 @@ fn point(
         let c_v = if dv > 0.0 { scales.overspeed_factor * dv * dv } else { dv * dv };
         let u2 = u[i] * u[i];
         let u8 = u2 * u2 * u2 * u2;
-        costs[0][i] = w * n * n * st.t / horizon;
+        costs[0][i] = raceline_cost(w, n, st.t, horizon);
         costs[1][i] = w * c_v;
         costs[2][i] = w * u8;
     }

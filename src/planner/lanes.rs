@@ -28,10 +28,19 @@ impl Coefficients {
     /// The polynomials of `lat` (1 to [`LANES`] of them); unused lanes repeat the first, so they
     /// compute ordinary numbers that are then ignored.
     pub fn new(lat: &[Polynomial]) -> Coefficients {
+        Coefficients::from_lanes(|i| lat.get(i).unwrap_or(&lat[0]))
+    }
+
+    /// The polynomials `lat[j]` for each j of `lanes` (1 to [`LANES`] indices), in that order;
+    /// unused lanes repeat the first, as with [`Coefficients::new`].
+    pub fn select(lat: &[Polynomial], lanes: &[usize]) -> Coefficients {
+        Coefficients::from_lanes(|i| &lat[*lanes.get(i).unwrap_or(&lanes[0])])
+    }
+
+    fn from_lanes<'a>(lane: impl Fn(usize) -> &'a Polynomial) -> Coefficients {
         let mut c = [[0.0; LANES]; 6];
         for i in 0..LANES {
-            let p = lat.get(i).unwrap_or(&lat[0]);
-            for (row, &ci) in c.iter_mut().zip(&p.c) {
+            for (row, &ci) in c.iter_mut().zip(&lane(i).c) {
                 row[i] = ci;
             }
         }
@@ -48,10 +57,10 @@ impl Coefficients {
     /// n, ṅ, n̈ of every lane at `t`, as [`Polynomial::eval`] computes them.
     #[inline(always)]
     pub fn eval(&self, t: f64) -> [Lanes; 3] {
-        let [c0, c1, c2, c3, c4, c5] = &self.c;
-        let (mut x, mut v, mut a) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        let [_, c1, c2, c3, c4, c5] = &self.c;
+        let x = self.value(t);
+        let (mut v, mut a) = ([0.0; LANES], [0.0; LANES]);
         for i in 0..LANES {
-            x[i] = c0[i] + t * (c1[i] + t * (c2[i] + t * (c3[i] + t * (c4[i] + t * c5[i]))));
             v[i] = c1[i] + t * (2.0 * c2[i] + t * (3.0 * c3[i] + t * (4.0 * c4[i] + t * 5.0 * c5[i])));
             a[i] = 2.0 * c2[i] + t * (6.0 * c3[i] + t * (12.0 * c4[i] + t * 20.0 * c5[i]));
         }
