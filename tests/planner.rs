@@ -253,6 +253,16 @@ fn with_no_feasible_candidate_the_least_violating_one_is_flagged() {
         let other = of(c);
         assert!(other.track_m > 0.0 || other.dynamic >= chosen.dynamic, "candidate {c}: {other:?}");
     }
+    // The search stops measuring a candidate once it ranks after the best so far; it must still
+    // pick the exhaustive lexicographic minimum (track, dynamic, cost), lowest index on ties.
+    let key = |c: usize| {
+        let v = of(c);
+        (v.track_m, v.dynamic, plan.candidates.terms[c].weighted(&WeightSet::NR))
+    };
+    let exhaustive = (1..plan.candidates.count).fold(0, |best, c| {
+        if key(c).partial_cmp(&key(best)) == Some(std::cmp::Ordering::Less) { c } else { best }
+    });
+    assert_eq!(plan.chosen, exhaustive);
 }
 
 #[wasm_bindgen_test(unsupported = test)]

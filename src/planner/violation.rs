@@ -9,10 +9,9 @@
 //! the gg limit on the trajectory it was following, instead of picking one that is feasible for
 //! longer and then far over the limit.
 
-use super::evaluate::{TRACK_LIMIT_SLACK_M, track_excess};
-use super::{
-    Candidates, Polynomial, ReferenceLine, Station, WeightSet, kinematics, recovery_band, utilisation,
-};
+use super::evaluate::{TRACK_LIMIT_SLACK_M, point_utilisation, track_excess};
+use super::limits::Limits;
+use super::{Candidates, Polynomial, ReferenceLine, Station, WeightSet, kinematics, recovery_band};
 use crate::vehicle::Vehicle;
 
 /// The worst violations of one candidate over its points (point 0, the fixed start, excluded).
@@ -37,12 +36,28 @@ pub fn of_candidate(
 ) -> Violation {
     let stations: Vec<Station> =
         times.iter().map(|&t| Station::new(reference, &candidates.lon[c], t)).collect();
-    along(&stations, vehicle, &candidates.lat[c])
+    let worst = along(&stations, vehicle, &Limits::new(vehicle), &candidates.lat[c], None);
+    worst.expect("with no bound to beat, every point is measured")
+}
+
+impl Violation {
+    /// Whether every candidate whose worst violations so far are `self` ranks after one with
+    /// `best` whatever its remaining points and its cost: the maxima only grow.
+    fn ranks_after(&self, best: &Violation) -> bool {
+        self.track_m > best.track_m || (self.track_m == best.track_m && self.dynamic > best.dynamic)
+    }
 }
 
 /// The violations of the lateral motion `lat` over `stations` (its longitudinal profile's
-/// reference data at the plan's times).
-fn along(stations: &[Station], vehicle: &Vehicle, lat: &Polynomial) -> Violation {
+/// reference data at the plan's times), with `vehicle`'s `limits` prepared; `None` as soon as
+/// the points so far show it ranks after `bound`.
+fn along(
+    stations: &[Station],
+    vehicle: &Vehicle,
+    limits: &Limits,
+    lat: &Polynomial,
+    bound: Option<&Violation>,
+) -> Option<Violation> {
     let horizon = stations[stations.len() - 1].t;
     let clearance = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M;
     let start_excess = track_excess(lat.eval(0.0)[0], &stations[0].road, clearance);
@@ -60,11 +75,14 @@ fn along(stations: &[Station], vehicle: &Vehicle, lat: &Polynomial) -> Violation
             point.kappa.abs() / vehicle.kappa_max_per_m - 1.0,
             point.v / vehicle.v_max_mps - 1.0,
             (point.apparent.ax - engine) / engine.max(1e-3),
-            utilisation(&point, vehicle) - 1.0,
+            point_utilisation(&point, limits) - 1.0,
         ];
         worst.dynamic = relative.iter().fold(worst.dynamic, |w, &r| w.max(r));
+        if bound.is_some_and(|best| worst.ranks_after(best)) {
+            return None;
+        }
     }
-    worst
+    Some(worst)
 }
 
 /// The least-violating candidate (lowest index on ties, for determinism).
@@ -75,22 +93,28 @@ pub fn least_violating(
     candidates: &Candidates,
     weights: &WeightSet,
 ) -> usize {
+    let limits = Limits::new(vehicle);
     // Candidates of one longitudinal profile are stored together: its stations serve them all.
     let mut stations: Vec<Station> = Vec::new();
-    let mut key = |c: usize| {
+    // Branch and bound: a candidate stops measuring once its violations so far rank it after the
+    // best one's, which only ever stops candidates that could not have been picked.
+    let mut best: Option<(usize, Violation, f64)> = None;
+    for c in 0..candidates.count {
         if c == 0 || candidates.lon[c] != candidates.lon[c - 1] {
             stations = times.iter().map(|&t| Station::new(reference, &candidates.lon[c], t)).collect();
         }
-        let v = along(&stations, vehicle, &candidates.lat[c]);
-        (v.track_m, v.dynamic, candidates.terms[c].weighted(weights))
-    };
-    let mut pick = 0;
-    let mut best = key(0);
-    for c in 1..candidates.count {
-        let k = key(c);
-        if k.partial_cmp(&best) == Some(std::cmp::Ordering::Less) {
-            (pick, best) = (c, k);
+        let Some(v) = along(&stations, vehicle, &limits, &candidates.lat[c], best.as_ref().map(|b| &b.1))
+        else {
+            continue;
+        };
+        let cost = candidates.terms[c].weighted(weights);
+        let better = best.as_ref().is_none_or(|(_, b, b_cost)| {
+            (v.track_m, v.dynamic, cost).partial_cmp(&(b.track_m, b.dynamic, *b_cost))
+                == Some(std::cmp::Ordering::Less)
+        });
+        if better {
+            best = Some((c, v, cost));
         }
     }
-    pick
+    best.map_or(0, |(c, ..)| c)
 }
