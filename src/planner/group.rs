@@ -72,6 +72,9 @@ pub struct Workspace {
     order: Vec<usize>,
     /// The whole raceline integral of each of the group's lateral candidates, m²·s.
     raceline: Vec<f64>,
+    /// The whole velocity integral of each of the group's lateral candidates still in the
+    /// running after the speed-only pass, m²/s.
+    velocity: Vec<f64>,
 }
 
 impl Workspace {
@@ -86,6 +89,7 @@ impl Workspace {
             limits: Limits::new(vehicle),
             order: Vec::new(),
             raceline: Vec::new(),
+            velocity: Vec::new(),
         }
     }
 }
@@ -248,7 +252,9 @@ fn evaluate_portable(
     order.clear();
     order.extend(0..lanes);
     ws.raceline.clear();
-    if prune.is_some() {
+    ws.velocity.clear();
+    ws.velocity.resize(lanes, 0.0);
+    if let Some(p) = prune {
         // The raceline term depends on the lateral polynomial alone, so its whole integral is
         // known before any point, and lanes that exceed the bound on it alone never start.
         // Running them cheapest first puts those together, so whole chunks of them never run,
@@ -258,15 +264,33 @@ fn evaluate_portable(
             ws.raceline.extend_from_slice(&raceline[..chunk.len()]);
         }
         order.sort_by(|&a, &b| ws.raceline[a].total_cmp(&ws.raceline[b]));
+        // The velocity term needs only the speed, a few operations of the full point, so a
+        // speed-only pass sums it first: the lanes it alone puts over the bound stop there,
+        // cheaply, and the rest run the full points with their whole velocity integral known.
+        let mut alive = vec![false; lanes];
+        for lanes_of in order.chunks(LANES) {
+            let (sums, live) = velocity_integral(ws, inputs, group, lanes_of, p);
+            for (i, &j) in lanes_of.iter().enumerate() {
+                ws.velocity[j] = sums[i];
+                alive[j] = live[i];
+                out.skipped[first + j] = !live[i];
+            }
+        }
+        order.retain(|&j| alive[j]);
+        let known = |j: usize| {
+            TermCosts::weighted_array([ws.raceline[j], ws.velocity[j], 0.0, 0.0, 0.0], p.weights.as_array())
+        };
+        order.sort_by(|&a, &b| known(a).total_cmp(&known(b)));
     }
     for lanes_of in order.chunks(LANES) {
         let coeffs = Coefficients::select(&group.lat, lanes_of);
         let mut acc = Accumulator::new(lanes_of.len());
         let mut skipped = [false; LANES];
-        let raceline: Option<Lanes> = prune.map(|p| {
-            let raceline = std::array::from_fn(|i| lanes_of.get(i).map_or(0.0, |&j| ws.raceline[j]));
-            acc.prune(p, &raceline, &mut skipped);
-            raceline
+        let known: Option<[Lanes; 2]> = prune.map(|p| {
+            let known = [&ws.raceline, &ws.velocity]
+                .map(|sums| std::array::from_fn(|i| lanes_of.get(i).map_or(0.0, |&j| sums[j])));
+            acc.prune(p, &known, &mut skipped);
+            known
         });
         for (k, &t) in times.iter().enumerate() {
             // Failed lanes only need n for their points; once all have failed, so does the chunk.
@@ -285,8 +309,8 @@ fn evaluate_portable(
             ws.n[k] = lat[0];
             let near = &ws.opponents[k * count..(k + 1) * count];
             point(st, sh, k, &lat, vehicle, &ws.limits, near, scales, horizon, &mut acc);
-            if let (Some(p), Some(raceline)) = (prune, &raceline) {
-                acc.prune(p, raceline, &mut skipped);
+            if let (Some(p), Some(known)) = (prune, &known) {
+                acc.prune(p, known, &mut skipped);
             }
         }
         // When pruning, only the candidates that ran to their end have points (the others stay
@@ -342,16 +366,16 @@ impl Accumulator {
     }
 
     /// Stops (and marks in `skipped`) every live lane whose weighted cost so far, with its whole
-    /// raceline integral `raceline` in place of the part summed so far, exceeds the bound. A
-    /// lane that passes every point ends with exactly that raceline integral, the other sums only
-    /// grow, and they are weighted in the order of [`TermCosts::weighted`], so a lane stopped
-    /// here ends above the bound too, and one that ends equal to it (a tie the lowest index wins)
-    /// is never stopped.
+    /// raceline and velocity integrals `known` in place of the parts summed so far, exceeds the
+    /// bound. A lane that passes every point ends with exactly those integrals, the other sums
+    /// only grow, and they are weighted in the order of [`TermCosts::weighted`], so a lane
+    /// stopped here ends above the bound too, and one that ends equal to it (a tie the lowest
+    /// index wins) is never stopped.
     #[inline(always)]
-    fn prune(&mut self, prune: Prune, raceline: &Lanes, skipped: &mut [bool; LANES]) {
+    fn prune(&mut self, prune: Prune, known: &[Lanes; 2], skipped: &mut [bool; LANES]) {
         let w = prune.weights.as_array();
         for (i, (alive, skipped)) in self.alive.iter_mut().zip(skipped).enumerate() {
-            let terms = std::array::from_fn(|j| if j == 0 { raceline[i] } else { self.terms[j][i] });
+            let terms = std::array::from_fn(|j| if j < 2 { known[j][i] } else { self.terms[j][i] });
             if *alive != 0 && TermCosts::weighted_array(terms, w) > prune.bound {
                 *alive = 0;
                 *skipped = true;
@@ -374,6 +398,54 @@ fn raceline_integral(coeffs: &Coefficients, times: &[f64]) -> Lanes {
         }
     }
     sum
+}
+
+/// ∫ c_v dt of the lanes `lanes_of` (indices into the group's lateral candidates) over the
+/// whole horizon, with the same operations in the same order as [`point`] sums it for a lane
+/// that passes every point, so the two agree to the bit; and which lanes are still in the
+/// running: a lane stops (its sum then partial) once its raceline integral and velocity sum
+/// so far weigh more than the bound, which the rest of its points could only raise.
+#[inline(always)]
+fn velocity_integral(
+    ws: &mut Workspace,
+    inputs: &PlanInputs,
+    group: &Group,
+    lanes_of: &[usize],
+    prune: Prune,
+) -> (Lanes, [bool; LANES]) {
+    let coeffs = Coefficients::select(&group.lat, lanes_of);
+    let raceline: Lanes = std::array::from_fn(|i| lanes_of.get(i).map_or(0.0, |&j| ws.raceline[j]));
+    let overspeed = inputs.scales.overspeed_factor;
+    let w = prune.weights.as_array();
+    let mut sum = [0.0; LANES];
+    let mut live: [bool; LANES] = std::array::from_fn(|i| i < lanes_of.len());
+    for k in 0..inputs.times.len() {
+        live = std::array::from_fn(|i| {
+            live[i] && TermCosts::weighted_array([raceline[i], sum[i], 0.0, 0.0, 0.0], w) <= prune.bound
+        });
+        if !live.contains(&true) {
+            break;
+        }
+        prepare_to(ws, inputs, group, k);
+        let (st, weight) = (&ws.stations[k], ws.shared[k].weight);
+        let (n, n_dot) = (coeffs.value(st.t), coeffs.rate(st.t));
+        for i in 0..LANES {
+            let [_, _, h] = lanes::stretch(st.kappa[0], st.inv_s_dot[0], n[i], n_dot[i]);
+            sum[i] += velocity_cost(weight, st.lon[1] * h, st.road.v_ref, overspeed);
+        }
+    }
+    live = std::array::from_fn(|i| {
+        live[i] && TermCosts::weighted_array([raceline[i], sum[i], 0.0, 0.0, 0.0], w) <= prune.bound
+    });
+    (sum, live)
+}
+
+/// c_v at speed `v` against the target `v_ref` (m/s), over-speed weighted by `overspeed`,
+/// times the point's trapezoid weight `w` (s), m²/s.
+#[inline(always)]
+fn velocity_cost(w: f64, v: f64, v_ref: f64, overspeed: f64) -> f64 {
+    let dv = v - v_ref;
+    w * if dv > 0.0 { overspeed * dv * dv } else { dv * dv }
 }
 
 /// The trapezoid weight of point `k` of the evenly spaced `times`, s.
@@ -445,12 +517,10 @@ fn point(
     let mut costs = [[0.0; LANES]; 5];
     for i in 0..LANES {
         let n = n[i];
-        let dv = p.v[i] - st.road.v_ref;
-        let c_v = if dv > 0.0 { scales.overspeed_factor * dv * dv } else { dv * dv };
         let u2 = u[i] * u[i];
         let u8 = u2 * u2 * u2 * u2;
         costs[0][i] = raceline_cost(w, n, st.t, horizon);
-        costs[1][i] = w * c_v;
+        costs[1][i] = velocity_cost(w, p.v[i], st.road.v_ref, scales.overspeed_factor);
         costs[2][i] = w * u8;
     }
     // All ones for the lanes still alive that pass here, else 0: a mask that keeps their costs.

@@ -54,18 +54,33 @@ impl Coefficients {
         std::array::from_fn(|i| c0[i] + t * (c1[i] + t * (c2[i] + t * (c3[i] + t * (c4[i] + t * c5[i])))))
     }
 
+    /// ṅ of every lane at `t`, the same bits as the second of [`Coefficients::eval`].
+    #[inline(always)]
+    pub fn rate(&self, t: f64) -> Lanes {
+        let [_, c1, c2, c3, c4, c5] = &self.c;
+        std::array::from_fn(|i| {
+            c1[i] + t * (2.0 * c2[i] + t * (3.0 * c3[i] + t * (4.0 * c4[i] + t * 5.0 * c5[i])))
+        })
+    }
+
     /// n, ṅ, n̈ of every lane at `t`, as [`Polynomial::eval`] computes them.
     #[inline(always)]
     pub fn eval(&self, t: f64) -> [Lanes; 3] {
-        let [_, c1, c2, c3, c4, c5] = &self.c;
-        let x = self.value(t);
-        let (mut v, mut a) = ([0.0; LANES], [0.0; LANES]);
-        for i in 0..LANES {
-            v[i] = c1[i] + t * (2.0 * c2[i] + t * (3.0 * c3[i] + t * (4.0 * c4[i] + t * 5.0 * c5[i])));
-            a[i] = 2.0 * c2[i] + t * (6.0 * c3[i] + t * (12.0 * c4[i] + t * 20.0 * c5[i]));
-        }
-        [x, v, a]
+        let [_, _, c2, c3, c4, c5] = &self.c;
+        let a =
+            std::array::from_fn(|i| 2.0 * c2[i] + t * (6.0 * c3[i] + t * (12.0 * c4[i] + t * 20.0 * c5[i])));
+        [self.value(t), self.rate(t), a]
     }
+}
+
+/// q = 1 − κn, n' = ṅ/ṡ and the path's stretch h = √(q² + n'²) over the reference (speed is
+/// ṡ·h), from the reference curvature `kappa` (1/m), 1/ṡ `inv_s_dot` (s/m), n (m) and ṅ (m/s).
+/// One function for [`kinematics`] and the planner's speed-only pass, which must agree to the bit.
+#[inline(always)]
+pub fn stretch(kappa: f64, inv_s_dot: f64, n: f64, n_dot: f64) -> [f64; 3] {
+    let q = 1.0 - kappa * n;
+    let n1 = n_dot * inv_s_dot;
+    [q, n1, (q * q + n1 * n1).sqrt()]
 }
 
 /// [`super::PointKinematics`] (the parts the checks and costs use) for every lane, plus q.
@@ -107,10 +122,8 @@ pub fn kinematics(st: &Station, lat: &[Lanes; 3], vehicle: &Vehicle) -> LaneKine
     let [mut kappa_out, mut ax_out, mut ay_out, mut load_out] = [[0.0; LANES]; 4];
     for i in 0..LANES {
         let (n, n_dot, n_ddot) = (n[i], n_dot[i], n_ddot[i]);
-        let q = 1.0 - kappa * n;
-        let n1 = n_dot * inv_s_dot;
+        let [q, n1, h] = stretch(kappa, inv_s_dot, n, n_dot);
         let n2 = (n_ddot - n1 * s_ddot) * inv_s_dot2;
-        let h = (q * q + n1 * n1).sqrt();
         let inv_qh = 1.0 / (q * h);
         let (inv_q, inv_h) = (h * inv_qh, q * inv_qh);
         let tan_chi = n1 * inv_q;
