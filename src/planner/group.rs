@@ -186,10 +186,11 @@ pub struct Prune<'a> {
 /// Evaluates every candidate of `group` and appends it to `out`, using `ws` for scratch; with
 /// `prune`, lanes whose cost so far exceeds its bound stop early and are marked skipped.
 ///
-/// On x86_64 processors with AVX2 the same code is compiled a second time for 4-wide f64 and
-/// chosen at run time (the binary still runs on any x86_64). Enabling AVX2 does not enable FMA
-/// and Rust never contracts a multiply and an add on its own, so both versions do the same IEEE
-/// operations and give bit-identical results (wasm32 and other targets use the portable one).
+/// On x86_64 processors with AVX-512F or AVX2 the same code is compiled again for 8- or 4-wide
+/// f64 and chosen at run time (the binary still runs on any x86_64). Rust never contracts a
+/// multiply and an add into an FMA on its own, whatever the enabled features, so every version
+/// does the same IEEE operations and gives bit-identical results (wasm32 and other targets use
+/// the portable one; the golden digests, made on an AVX2 machine, hold on AVX-512 too).
 pub fn evaluate(
     ws: &mut Workspace,
     inputs: &PlanInputs,
@@ -197,6 +198,11 @@ pub fn evaluate(
     prune: Option<Prune>,
     out: &mut Candidates,
 ) {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the processor supports AVX-512F, as just detected.
+        return unsafe { evaluate_avx512(ws, inputs, group, prune, out) };
+    }
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor supports AVX2, as just detected.
@@ -209,6 +215,20 @@ pub fn evaluate(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn evaluate_avx2(
+    ws: &mut Workspace,
+    inputs: &PlanInputs,
+    group: &Group,
+    prune: Option<Prune>,
+    out: &mut Candidates,
+) {
+    evaluate_portable(ws, inputs, group, prune, out)
+}
+
+/// [`evaluate`] compiled with AVX-512F (one register per [`LANES`]-wide array); callable only
+/// where the processor has it.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn evaluate_avx512(
     ws: &mut Workspace,
     inputs: &PlanInputs,
     group: &Group,
