@@ -75,6 +75,8 @@ pub struct Workspace {
     /// The whole velocity integral of each of the group's lateral candidates still in the
     /// running after the speed-only pass, m²/s.
     velocity: Vec<f64>,
+    /// Lanes the plan has run through the speed-only pass so far, and how many of them it stopped.
+    speed_pass: [usize; 2],
 }
 
 impl Workspace {
@@ -90,6 +92,7 @@ impl Workspace {
             order: Vec::new(),
             raceline: Vec::new(),
             velocity: Vec::new(),
+            speed_pass: [0, 0],
         }
     }
 }
@@ -274,7 +277,7 @@ fn evaluate_portable(
     ws.raceline.clear();
     ws.velocity.clear();
     ws.velocity.resize(lanes, 0.0);
-    if let Some(p) = prune {
+    if prune.is_some() {
         // The raceline term depends on the lateral polynomial alone, so its whole integral is
         // known before any point, and lanes that exceed the bound on it alone never start.
         // Running them cheapest first puts those together, so whole chunks of them never run,
@@ -284,6 +287,8 @@ fn evaluate_portable(
             ws.raceline.extend_from_slice(&raceline[..chunk.len()]);
         }
         order.sort_by(|&a, &b| ws.raceline[a].total_cmp(&ws.raceline[b]));
+    }
+    if let Some(p) = prune.filter(|_| speed_pass_pays(ws.speed_pass)) {
         // The velocity term needs only the speed, a few operations of the full point, so a
         // speed-only pass sums it first: the lanes it alone puts over the bound stop there,
         // cheaply, and the rest run the full points with their whole velocity integral known.
@@ -296,6 +301,8 @@ fn evaluate_portable(
                 out.skipped[first + j] = !live[i];
             }
         }
+        ws.speed_pass[0] += lanes;
+        ws.speed_pass[1] += alive.iter().filter(|&&a| !a).count();
         order.retain(|&j| alive[j]);
         let known = |j: usize| {
             TermCosts::weighted_array([ws.raceline[j], ws.velocity[j], 0.0, 0.0, 0.0], p.weights.as_array())
@@ -395,7 +402,13 @@ impl Accumulator {
     fn prune(&mut self, prune: Prune, known: &[Lanes; 2], skipped: &mut [bool; LANES]) {
         let w = prune.weights.as_array();
         for (i, (alive, skipped)) in self.alive.iter_mut().zip(skipped).enumerate() {
-            let terms = std::array::from_fn(|j| if j < 2 { known[j][i] } else { self.terms[j][i] });
+            // Without the speed-only pass the velocity integral is not known (0): the sum so far
+            // serves. Either is at most the lane's final sum, so the larger is the tighter bound.
+            let terms = std::array::from_fn(|j| match j {
+                0 => known[0][i],
+                1 => known[1][i].max(self.terms[1][i]),
+                _ => self.terms[j][i],
+            });
             if *alive != 0 && TermCosts::weighted_array(terms, w) > prune.bound {
                 *alive = 0;
                 *skipped = true;
@@ -458,6 +471,15 @@ fn velocity_integral(
         live[i] && TermCosts::weighted_array([raceline[i], sum[i], 0.0, 0.0, 0.0], w) <= prune.bound
     });
     (sum, live)
+}
+
+/// Whether the speed-only pass is worth running for the next group, from `[run, stopped]`, the
+/// lanes it has run and stopped in this plan so far: it costs a fraction of the full points on
+/// every lane, so it pays where the bound is tight (with a previous plan it stops about three
+/// lanes in four) and not where it is loose (the first plan, whose bound starts infinite). The
+/// first groups under a bound always run it, to find out; either way the choice is the same.
+fn speed_pass_pays([run, stopped]: [usize; 2]) -> bool {
+    run < 4 * LANES || 2 * stopped >= run
 }
 
 /// c_v at speed `v` against the target `v_ref` (m/s), over-speed weighted by `overspeed`,
