@@ -214,35 +214,30 @@ pub fn evaluate(
     evaluate_portable(ws, inputs, group, prune, out)
 }
 
-/// [`evaluate`] compiled with AVX2; callable only where the processor has it.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn evaluate_avx2(
-    ws: &mut Workspace,
-    inputs: &PlanInputs,
-    group: &Group,
-    prune: Option<Prune>,
-    out: &mut Candidates,
-) {
-    evaluate_portable(ws, inputs, group, prune, out)
+/// Defines `$name`: [`evaluate`] compiled with the processor feature `$feature` enabled, so LLVM
+/// uses its wider registers; callable only where the processor has it.
+macro_rules! evaluate_with {
+    ($name:ident, $feature:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $feature)]
+        fn $name(
+            ws: &mut Workspace,
+            inputs: &PlanInputs,
+            group: &Group,
+            prune: Option<Prune>,
+            out: &mut Candidates,
+        ) {
+            evaluate_portable(ws, inputs, group, prune, out)
+        }
+    };
 }
 
-/// [`evaluate`] compiled with AVX-512F (one register per [`LANES`]-wide array); callable only
-/// where the processor has it.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn evaluate_avx512(
-    ws: &mut Workspace,
-    inputs: &PlanInputs,
-    group: &Group,
-    prune: Option<Prune>,
-    out: &mut Candidates,
-) {
-    evaluate_portable(ws, inputs, group, prune, out)
-}
+// AVX-512F holds a whole LANES-wide array in one register.
+evaluate_with!(evaluate_avx512, "avx512f");
+evaluate_with!(evaluate_avx2, "avx2");
 
-/// [`evaluate`] for the processor's baseline features; always inlined, so [`evaluate_avx2`]
-/// compiles its own copy with AVX2.
+/// [`evaluate`] for the processor's baseline features; always inlined, so each copy made by
+/// `evaluate_with!` compiles it with its own features.
 #[inline(always)]
 fn evaluate_portable(
     ws: &mut Workspace,
