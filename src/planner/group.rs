@@ -287,18 +287,16 @@ fn evaluate_portable(
         // The velocity term needs only the speed, a few operations of the full point, so a
         // speed-only pass sums it first: the lanes it alone puts over the bound stop there,
         // cheaply, and the rest run the full points with their whole velocity integral known.
-        let mut alive = vec![false; lanes];
         for lanes_of in order.chunks(LANES) {
             let (sums, live) = velocity_integral(ws, inputs, group, lanes_of, p);
             for (i, &j) in lanes_of.iter().enumerate() {
                 ws.velocity[j] = sums[i];
-                alive[j] = live[i];
                 out.skipped[first + j] = !live[i];
             }
         }
+        order.retain(|&j| !out.skipped[first + j]);
         ws.speed_pass[0] += lanes;
-        ws.speed_pass[1] += alive.iter().filter(|&&a| !a).count();
-        order.retain(|&j| alive[j]);
+        ws.speed_pass[1] += lanes - order.len();
         let known = |j: usize| {
             TermCosts::weighted_array([ws.raceline[j], ws.velocity[j], 0.0, 0.0, 0.0], p.weights.as_array())
         };
@@ -445,12 +443,15 @@ fn velocity_integral(
     let raceline: Lanes = std::array::from_fn(|i| lanes_of.get(i).map_or(0.0, |&j| ws.raceline[j]));
     let overspeed = inputs.scales.overspeed_factor;
     let w = prune.weights.as_array();
+    let within = |live: [bool; LANES], sum: &Lanes| -> [bool; LANES] {
+        std::array::from_fn(|i| {
+            live[i] && TermCosts::weighted_array([raceline[i], sum[i], 0.0, 0.0, 0.0], w) <= prune.bound
+        })
+    };
     let mut sum = [0.0; LANES];
     let mut live: [bool; LANES] = std::array::from_fn(|i| i < lanes_of.len());
     for k in 0..inputs.times.len() {
-        live = std::array::from_fn(|i| {
-            live[i] && TermCosts::weighted_array([raceline[i], sum[i], 0.0, 0.0, 0.0], w) <= prune.bound
-        });
+        live = within(live, &sum);
         if !live.contains(&true) {
             break;
         }
@@ -462,10 +463,7 @@ fn velocity_integral(
             sum[i] += velocity_cost(weight, st.lon[1] * h, st.road.v_ref, overspeed);
         }
     }
-    live = std::array::from_fn(|i| {
-        live[i] && TermCosts::weighted_array([raceline[i], sum[i], 0.0, 0.0, 0.0], w) <= prune.bound
-    });
-    (sum, live)
+    (sum, within(live, &sum))
 }
 
 /// Whether the speed-only pass is worth running for the next group, from `[run, stopped]`, the
