@@ -18,7 +18,7 @@ impl PeriodicLinear {
     /// The value at `t` (any real; wrapped by the period).
     pub fn value(&self, t: f64) -> f64 {
         let t0 = self.knots[0];
-        let mut u = (t - t0) % self.period;
+        let mut u = super::fmod(t - t0, self.period);
         if u < 0.0 {
             u += self.period;
         }

@@ -84,7 +84,7 @@ impl PeriodicSpline {
     #[inline]
     pub(crate) fn locate_wrapped(&self, t: f64) -> (usize, f64, f64) {
         let t0 = self.knots[0];
-        let mut u = (t - t0) % self.period;
+        let mut u = super::fmod(t - t0, self.period);
         if u < 0.0 {
             u += self.period;
         }

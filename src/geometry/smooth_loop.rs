@@ -124,7 +124,7 @@ impl SmoothLoop {
 
     /// `s` wrapped into `[0, length)`, m.
     pub fn wrap(&self, s: f64) -> f64 {
-        let w = s % self.length;
+        let w = super::fmod(s, self.length);
         if w < 0.0 { w + self.length } else { w }
     }
 
@@ -149,7 +149,9 @@ impl SmoothLoop {
         let d2 = DVec2::new(px.d2, py.d2);
         let d3 = DVec2::new(px.d3, py.d3);
         let speed2 = d1.length_squared();
-        let speed = libm::sqrt(speed2);
+        // f64::sqrt is exactly rounded as libm's, but one instruction on wasm32, where libm's
+        // is a software routine.
+        let speed = speed2.sqrt();
         let cross = d1.perp_dot(d2);
         let kappa = cross / (speed2 * speed);
         let dkappa = (d1.perp_dot(d3) / (speed2 * speed)

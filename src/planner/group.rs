@@ -99,7 +99,7 @@ impl Workspace {
 
 /// `ds` (m) wrapped into [−lap/2, lap/2].
 fn wrapped_gap(ds: f64, lap: f64) -> f64 {
-    let d = ds % lap;
+    let d = crate::geometry::fmod(ds, lap);
     if d > 0.5 * lap {
         d - lap
     } else if d < -0.5 * lap {
@@ -399,7 +399,7 @@ impl Accumulator {
             // serves. Either is at most the lane's final sum, so the larger is the tighter bound.
             let terms = std::array::from_fn(|j| match j {
                 0 => known[0][i],
-                1 => known[1][i].max(self.terms[1][i]),
+                1 => lanes::max(known[1][i], self.terms[1][i]),
                 _ => self.terms[j][i],
             });
             if *alive != 0 && TermCosts::weighted_array(terms, w) > prune.bound {
@@ -531,9 +531,9 @@ fn point(
     let mut code = [0u64; LANES];
     for i in 0..LANES {
         let n = n[i];
-        let corner = (half_l * p.sin_chi[i].abs() - half_w * (1.0 - p.cos_chi[i])).max(0.0);
+        let corner = lanes::max(half_l * p.sin_chi[i].abs() - half_w * (1.0 - p.cos_chi[i]), 0.0);
         let off = (n + corner > sh.hi) | (n - corner < sh.lo);
-        let outside = (n - sh.left).max(sh.right - n).max(0.0) > sh.recovery;
+        let outside = lanes::max(lanes::max(n - sh.left, sh.right - n), 0.0) > sh.recovery;
         let mut c = if held & (u[i] > 1.0) { 5 } else { 0 };
         c = if held & off { 3 } else { c };
         c = if held & (p.v[i] > limits.v_max) { 2 } else { c };

@@ -18,6 +18,14 @@ pub const LANES: usize = 8;
 /// One value per lane.
 pub type Lanes = [f64; LANES];
 
+/// The larger of `a` and `b` with [`f64::max`]'s result (libm's `fmax`: a NaN loses to a number),
+/// as compares and a select. On wasm32, `f64::max` is a call to `fmax` (wasm's own `f64.max`
+/// returns NaN when either is NaN), and a call in a lane loop keeps it scalar.
+#[inline(always)]
+pub fn max(a: f64, b: f64) -> f64 {
+    if a >= b || b.is_nan() { a } else { b }
+}
+
 /// Up to [`LANES`] lateral polynomials, coefficient-major, so one coefficient of every lane
 /// sits in one array.
 pub struct Coefficients {
@@ -146,7 +154,7 @@ pub fn kinematics(st: &Station, lat: &[Lanes; 3], vehicle: &Vehicle) -> LaneKine
         kappa_out[i] = kappa_path;
         ax_out[i] = ax + drag_decel + G_MPS2 * (-sm * cc + cm * sp * sc);
         ay_out[i] = ay + G_MPS2 * (sm * sc + cm * sp * cc);
-        load_out[i] = (vertical / G_MPS2).max(MIN_LOAD_FACTOR);
+        load_out[i] = max(vertical / G_MPS2, MIN_LOAD_FACTOR);
     }
     LaneKinematics {
         q: q_out,
@@ -167,6 +175,23 @@ mod tests {
     use crate::rng::Rng;
     use crate::track::shipped;
     use wasm_bindgen_test::wasm_bindgen_test;
+
+    /// `max` is libm's `fmax` (what `f64::max` calls on wasm32) to the bit, signed zeros and
+    /// NaNs included, and `f64::max`'s value wherever that is defined (it leaves ±0 open).
+    #[wasm_bindgen_test(unsupported = test)]
+    fn max_is_fmax_bit_for_bit() {
+        let values = [0.0, -0.0, 1e-300, -2.5, 3.0, 0.2, 1e300, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+        for &a in &values {
+            for &b in &values {
+                let (got, want) = (max(a, b), libm::fmax(a, b));
+                assert!(
+                    got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                    "max({a}, {b}): {got} vs {want}"
+                );
+                assert!(got == a.max(b) || (got.is_nan() && a.max(b).is_nan()), "max({a}, {b}) vs f64::max");
+            }
+        }
+    }
 
     /// The lane loop repeats the scalar formulas for vectorisation; they must agree to the bit,
     /// on a banked track so the apparent-acceleration terms are exercised too.

@@ -3,7 +3,7 @@
 //! gg check instead of a table division plus one per axis. Same limits as
 //! [`Vehicle::engine_ax`] and [`Vehicle::tyre_limits`], equal up to rounding.
 
-use super::lanes::{LANES, Lanes};
+use super::lanes::{self, LANES, Lanes};
 use crate::vehicle::{self, Vehicle};
 
 /// A `[x, y]` table, linear between rows and clamped at both ends, as `(x, y, slope to the
@@ -153,7 +153,7 @@ impl Limits {
         let mut bx = [0.0; LANES];
         let mut by = [0.0; LANES];
         for i in 0..LANES {
-            let inv_k = 1.0 / (scale[i] * load[i].max(0.0));
+            let inv_k = 1.0 / (scale[i] * lanes::max(load[i], 0.0));
             let inv_ax = if ax[i] >= 0.0 { self.inv_ax_forward } else { self.inv_ax_braking };
             bx[i] = ax[i].abs() * inv_ax * inv_k;
             by[i] = ay[i].abs() * self.inv_ay * inv_k;
