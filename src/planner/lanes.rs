@@ -18,12 +18,13 @@ pub const LANES: usize = 8;
 /// One value per lane.
 pub type Lanes = [f64; LANES];
 
-/// The larger of `a` and `b` with [`f64::max`]'s result (libm's `fmax`: a NaN loses to a number),
-/// as compares and a select. On wasm32, `f64::max` is a call to `fmax` (wasm's own `f64.max`
-/// returns NaN when either is NaN), and a call in a lane loop keeps it scalar.
+/// [`f64::max`] to the bit (a NaN loses to a number). On wasm32 `f64::max` is a call to libm's
+/// `fmax` (wasm's own `f64.max` returns NaN when either is NaN), and a call in a lane loop keeps
+/// it scalar, so there it is `fmax`'s compares as a select; natively `f64::max` is already a
+/// few vector instructions (the select measured 4 % slower on the 1200-candidate cycle).
 #[inline(always)]
 pub fn max(a: f64, b: f64) -> f64 {
-    if a >= b || b.is_nan() { a } else { b }
+    if cfg!(target_arch = "wasm32") { if a >= b || b.is_nan() { a } else { b } } else { a.max(b) }
 }
 
 /// Up to [`LANES`] lateral polynomials, coefficient-major, so one coefficient of every lane
@@ -176,19 +177,25 @@ mod tests {
     use crate::track::shipped;
     use wasm_bindgen_test::wasm_bindgen_test;
 
-    /// `max` is libm's `fmax` (what `f64::max` calls on wasm32) to the bit, signed zeros and
-    /// NaNs included, and `f64::max`'s value wherever that is defined (it leaves ±0 open).
+    /// `max` is `f64::max` to the bit (on wasm32, where it is its own select, this is the test
+    /// that it matches the `fmax` that `f64::max` calls), NaNs included. The sign of the maximum
+    /// of +0 and −0 is left open by `f64::max`, so that one pair is compared by value.
     #[wasm_bindgen_test(unsupported = test)]
-    fn max_is_fmax_bit_for_bit() {
+    fn max_is_f64_max_bit_for_bit() {
         let values = [0.0, -0.0, 1e-300, -2.5, 3.0, 0.2, 1e300, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
         for &a in &values {
             for &b in &values {
-                let (got, want) = (max(a, b), libm::fmax(a, b));
+                let (got, want) = (max(a, b), a.max(b));
+                if a == 0.0 && b == 0.0 {
+                    assert_eq!(got, 0.0);
+                    continue;
+                }
                 assert!(
                     got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
                     "max({a}, {b}): {got} vs {want}"
                 );
-                assert!(got == a.max(b) || (got.is_nan() && a.max(b).is_nan()), "max({a}, {b}) vs f64::max");
+                let fmax = libm::fmax(a, b);
+                assert!(got == fmax || (got.is_nan() && fmax.is_nan()), "max({a}, {b}) vs fmax {fmax}");
             }
         }
     }
