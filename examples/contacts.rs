@@ -14,7 +14,7 @@ fn main() {
 
 #[cfg(not(target_arch = "wasm32"))]
 fn run() -> Result<(), String> {
-    use overtake::planner::{PlannerConfig, WeightSet};
+    use overtake::planner::{FrenetState, PlannerConfig, WeightSet};
     use overtake::sim::campaign::{self, CampaignSpec};
     use overtake::sim::scenario::{Mode, OpponentKind};
     use overtake::sim::{Setup, World};
@@ -36,52 +36,58 @@ fn run() -> Result<(), String> {
     let setup = Arc::new(Setup::new("contacts", track, PlannerConfig::default())?);
     let mode = Mode::Custom(weights);
     let spec = CampaignSpec { scenarios, seed, opponent, modes: vec![mode], threads: 1 };
-    let lap = setup.ego_reference.length();
+    let line = setup.ego_reference.line();
     let mut gaps = Vec::new();
     for k in 0..scenarios {
         let scenario = campaign::scenario(&setup, &spec, mode, k);
         let mut world = World::for_mode(Arc::clone(&setup), &scenario, None)?;
-        // One row per step before it is taken, and whether its plan had a free candidate.
-        let mut rows: Vec<(String, bool)> = Vec::new();
+        // Per step, before it is taken: its index and the two cars' states, and the counts of
+        // the plan followed there; kept for the last step and the last with a free candidate.
+        let (mut last, mut last_free) = (None, None);
+        let mut steps = 0;
         while world.end.is_none() {
             if let (Some(ego), Some(opp)) = (world.cars.first(), world.cars.get(1)) {
-                let (e, o) = (ego.state, opp.state);
                 let (feasible, free) = ego.plan.as_ref().map_or((0, 0), |p| {
                     let c = &p.candidates;
-                    let open: Vec<usize> = (0..c.count).filter(|&i| c.is_open(i)).collect();
-                    (open.len(), open.iter().filter(|&&i| c.terms[i].collision == 0.0).count())
+                    let open = || (0..c.count).filter(|&i| c.is_open(i));
+                    (open().count(), open().filter(|&i| c.terms[i].collision == 0.0).count())
                 });
-                let ds = (o.s - e.s).rem_euclid(lap);
-                let ds = if ds > 0.5 * lap { ds - lap } else { ds };
-                let row = format!(
-                    "s {:7.1} m, opponent {:+5.1} m ahead and {:+5.2} m across, v {:5.1} / {:5.1} m/s, \
-                     a {:+6.1} / {:+6.1} m/s², {feasible} feasible, {free} free",
-                    e.s.rem_euclid(lap),
-                    ds,
-                    o.n - e.n,
-                    e.s_dot,
-                    o.s_dot,
-                    e.s_ddot,
-                    o.s_ddot,
-                );
-                rows.push((row, free > 0));
+                let step = (steps, ego.state, opp.state, feasible, free);
+                if free > 0 {
+                    last_free = Some(step);
+                }
+                last = Some(step);
             }
+            steps += 1;
             world.step();
         }
         if !world.metrics.collision {
             continue;
         }
+        let describe = |(_, e, o, feasible, free): (usize, FrenetState, FrenetState, usize, usize)| {
+            format!(
+                "s {:7.1} m, opponent {:+5.1} m ahead and {:+5.2} m across, v {:5.1} / {:5.1} m/s, \
+                 a {:+6.1} / {:+6.1} m/s², {feasible} feasible, {free} free",
+                line.wrap(e.s),
+                line.delta_s(e.s, o.s),
+                o.n - e.n,
+                e.s_dot,
+                o.s_dot,
+                e.s_ddot,
+                o.s_ddot,
+            )
+        };
         println!("scenario {k}: contact at t = {:.2} s", world.time_s());
-        match rows.iter().rposition(|(_, free)| *free) {
-            Some(i) => {
-                let before = rows.len() - i;
+        match last_free {
+            Some(step) => {
+                let before = steps - step.0;
                 gaps.push(before);
-                println!("  last free plan {before} steps before: {}", rows[i].0);
+                println!("  last free plan {before} steps before: {}", describe(step));
             }
             None => println!("  no plan had a free candidate"),
         }
-        if let Some((last, _)) = rows.last() {
-            println!("  last step:                 {last}");
+        if let Some(step) = last {
+            println!("  last step:                 {}", describe(step));
         }
     }
     gaps.sort_unstable();

@@ -20,11 +20,17 @@ pub type Lanes = [f64; LANES];
 
 /// [`f64::max`] to the bit (a NaN loses to a number). On wasm32 `f64::max` is a call to libm's
 /// `fmax` (wasm's own `f64.max` returns NaN when either is NaN), and a call in a lane loop keeps
-/// it scalar, so there it is `fmax`'s compares as a select; natively `f64::max` is already a
-/// few vector instructions (the select measured 4 % slower on the 1200-candidate cycle).
+/// it scalar, so there it is [`fmax_select`]; natively `f64::max` is already a few vector
+/// instructions (the select measured 3–4 % slower on the 1200-candidate cycle).
 #[inline(always)]
 pub fn max(a: f64, b: f64) -> f64 {
-    if cfg!(target_arch = "wasm32") { if a >= b || b.is_nan() { a } else { b } } else { a.max(b) }
+    if cfg!(target_arch = "wasm32") { fmax_select(a, b) } else { a.max(b) }
+}
+
+/// libm's `fmax` as compares and a select, which vectorise.
+#[inline(always)]
+fn fmax_select(a: f64, b: f64) -> f64 {
+    if a >= b || b.is_nan() { a } else { b }
 }
 
 /// Up to [`LANES`] lateral polynomials, coefficient-major, so one coefficient of every lane
@@ -177,25 +183,24 @@ mod tests {
     use crate::track::shipped;
     use wasm_bindgen_test::wasm_bindgen_test;
 
-    /// `max` is `f64::max` to the bit (on wasm32, where it is its own select, this is the test
-    /// that it matches the `fmax` that `f64::max` calls), NaNs included. The sign of the maximum
-    /// of +0 and −0 is left open by `f64::max`, so that one pair is compared by value.
+    /// The select is libm's `fmax` to the bit on every target (NaNs and signed zeros included),
+    /// and `max` is `f64::max` to the bit (on wasm32, where it is the select, that is the `fmax`
+    /// `f64::max` calls). `f64::max` leaves the sign of max(+0, −0) open, so there `max` is
+    /// compared by value.
     #[wasm_bindgen_test(unsupported = test)]
     fn max_is_f64_max_bit_for_bit() {
+        let same = |x: f64, y: f64| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan());
         let values = [0.0, -0.0, 1e-300, -2.5, 3.0, 0.2, 1e300, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
         for &a in &values {
             for &b in &values {
+                let (select, fmax) = (fmax_select(a, b), libm::fmax(a, b));
+                assert!(same(select, fmax), "select({a}, {b}) = {select}, fmax {fmax}");
                 let (got, want) = (max(a, b), a.max(b));
                 if a == 0.0 && b == 0.0 {
-                    assert_eq!(got, 0.0);
-                    continue;
+                    assert_eq!(got, want);
+                } else {
+                    assert!(same(got, want), "max({a}, {b}): {got} vs {want}");
                 }
-                assert!(
-                    got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
-                    "max({a}, {b}): {got} vs {want}"
-                );
-                let fmax = libm::fmax(a, b);
-                assert!(got == fmax || (got.is_nan() && fmax.is_nan()), "max({a}, {b}) vs fmax {fmax}");
             }
         }
     }
