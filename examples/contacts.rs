@@ -1,6 +1,7 @@
 //! How the contacts of a campaign happen: for every scenario that ends in a collision, the step
 //! at which the ego last had a feasible candidate free of predicted overlap, how many steps
-//! before the contact that was, and the ego's and opponent's states at both steps. Run with
+//! before the contact that was, how many fallback steps (no feasible candidate) came after it,
+//! and the ego's and opponent's states at both steps. Run with
 //! `cargo run --release --example contacts -- TRACK raceline|reactive nr|ag|cd [SCENARIOS] [SEED]`
 //! (defaults 40 and 1, the campaign's own scenarios). The README's simulator calibration quotes it.
 
@@ -41,10 +42,14 @@ fn run() -> Result<(), String> {
     for k in 0..scenarios {
         let scenario = campaign::scenario(&setup, &spec, mode, k);
         let mut world = World::for_mode(Arc::clone(&setup), &scenario, None)?;
+        // Every candidate worked out in full, so the counts below are of the whole fan: the
+        // simulator's own plans stop hopeless candidates early and would count those as failed.
+        // The run is the same either way.
+        world.show_candidates(true);
         // Per step, before it is taken: its index and the two cars' states, and the counts of
         // the plan followed there; kept for the last step and the last with a free candidate.
         let (mut last, mut last_free) = (None, None);
-        let mut steps = 0;
+        let (mut steps, mut fallbacks_since_free) = (0, 0);
         while world.end.is_none() {
             if let (Some(ego), Some(opp)) = (world.cars.first(), world.cars.get(1)) {
                 let (feasible, free) = ego.plan.as_ref().map_or((0, 0), |p| {
@@ -55,6 +60,9 @@ fn run() -> Result<(), String> {
                 let step = (steps, ego.state, opp.state, feasible, free);
                 if free > 0 {
                     last_free = Some(step);
+                    fallbacks_since_free = 0;
+                } else if ego.plan.as_ref().is_some_and(|p| p.fallback.is_some()) {
+                    fallbacks_since_free += 1;
                 }
                 last = Some(step);
             }
@@ -83,6 +91,7 @@ fn run() -> Result<(), String> {
                 let before = steps - step.0;
                 gaps.push(before);
                 println!("  last free plan {before} steps before: {}", describe(step));
+                println!("  fallback steps after it: {fallbacks_since_free}");
             }
             None => println!("  no plan had a free candidate"),
         }
