@@ -71,6 +71,14 @@ const CASES: &[Case] = &[
     case(&["lap", "--track", "{tmp}/hello.csv", "--mode", "nr"], &["--track", "hello.csv"]),
     case(&["lap", "--track", "tracks/oval.json", "--mode", "xx"], &["--mode", "xx"]),
     case(
+        &["lap", "--track", "tracks/oval.json", "--mode", "nr", "--scales", "pinch=x"],
+        &["--scales", "pinch=x"],
+    ),
+    case(
+        &["lap", "--track", "tracks/oval.json", "--mode", "nr", "--scales", "grip=2"],
+        &["--scales", "grip"],
+    ),
+    case(
         &["lap", "--track", "tracks/oval.json", "--mode", "custom", "--weights", "1,-1,1,1,1"],
         &["--weights", "-1"],
     ),
@@ -142,6 +150,14 @@ const CASES: &[Case] = &[
         &["--seed", "x"],
     ),
     case(&["campaign", "--track", "oval", "--opponent", "ghost", "--modes", "nr"], &["--opponent", "ghost"]),
+    case(
+        &["campaign", "--track", "oval", "--opponent", "reactive", "--modes", "nr", "--scales", "k_n=-1"],
+        &["--scales", "k_n=-1"],
+    ),
+    case(
+        &["campaign", "--track", "oval", "--opponent", "reactive", "--modes", "nr", "--scales", "k_n"],
+        &["--scales", "`k_n` must be name=value"],
+    ),
     case(
         &["campaign", "--track", "oval", "--opponent", "reactive", "--modes", "rl", "--policy", "Cargo.toml"],
         &["--policy", "Cargo.toml"],

@@ -106,6 +106,7 @@ fn campaign_prints_rows_with_the_contract_fields() {
         }
         assert!(row.get("mean_overtake_time_s").is_some());
     }
+    assert_eq!(out["scales"], overtake::planner::CostScales::default().to_text());
     let table = overtake(&[
         "campaign",
         "--track",
@@ -119,6 +120,37 @@ fn campaign_prints_rows_with_the_contract_fields() {
     ]);
     let text = String::from_utf8_lossy(&table.stdout);
     assert!(text.contains("| Nominal Racing |") && text.contains("Non-reactive"), "{text}");
+}
+
+/// `--scales` reaches the planner of every car: the JSON names the scalings used, and a huge
+/// raceline factor changes the run (the ego holds the raceline instead of pulling out).
+#[test]
+fn campaign_scales_are_used_and_reported() {
+    let run = |scales: Option<&str>| {
+        let mut args = vec![
+            "campaign",
+            "--track",
+            "oval",
+            "--opponent",
+            "reactive",
+            "--modes",
+            "ag",
+            "--scenarios",
+            "1",
+            "--json",
+        ];
+        if let Some(s) = scales {
+            args.extend(["--scales", s]);
+        }
+        json(&overtake(&args))
+    };
+    let (plain, scaled) = (run(None), run(Some("raceline=1000, pinch=1.5")));
+    let text = scaled["scales"].as_str().unwrap();
+    assert!(text.contains(",raceline=1000,pinch=1.5"), "{text}");
+    let expected =
+        overtake::planner::CostScales::default().with_overrides("raceline=1000,pinch=1.5").unwrap();
+    assert_eq!(text, expected.to_text());
+    assert_ne!(plain["rows"], scaled["rows"], "the scalings changed nothing: {plain} / {scaled}");
 }
 
 #[test]

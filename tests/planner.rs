@@ -330,3 +330,101 @@ fn a_headway_speed_raises_the_proximity_term_behind_a_fast_car() {
     let median = ratios[ratios.len() / 2];
     assert!(median > 10.0, "median ratio {median} (18 when written)");
 }
+
+/// The pinch room beside a car: infinite with no look-ahead; with one, the room to the edge's
+/// clearance at the car's own station, shrinking (never growing) as the look-ahead lengthens.
+#[wasm_bindgen_test(unsupported = test)]
+fn the_pinch_room_is_the_narrowest_room_beside_a_car_over_its_look_ahead() {
+    let (_, vehicle, reference) = oval();
+    let clearance = vehicle.clearance_m();
+    let s = straight_s(&reference);
+    assert_eq!(planner::pinch_room(&reference, s, 0.5, 40.0, 0.0, clearance), (f64::INFINITY, f64::INFINITY));
+    let road = reference.road(s);
+    let (left, right) = planner::pinch_room(&reference, s, 0.5, 0.0, 2.0, clearance);
+    assert!((left - (road.w_left - clearance - 0.5)).abs() < 1e-12, "left {left}");
+    assert!((right - (0.5 - (clearance - road.w_right))).abs() < 1e-12, "right {right}");
+    let mut last = (f64::INFINITY, f64::INFINITY);
+    for look in [0.5, 1.0, 2.0, 4.0] {
+        let room = planner::pinch_room(&reference, s, 0.5, 40.0, look, clearance);
+        assert!(room.0 <= last.0 && room.1 <= last.1, "look {look} s: {room:?} after {last:?}");
+        assert!(room.0 >= 0.0 && room.1 >= 0.0);
+        last = room;
+    }
+}
+
+/// With the pinch on, a car beside the opponent where the road ahead of it narrows on that side
+/// is charged as if nearer to it: no candidate's proximity term falls, some on that side rise
+/// more than twofold, and the raceline, velocity and acceleration terms keep their bits.
+#[wasm_bindgen_test(unsupported = test)]
+fn the_pinch_raises_the_proximity_term_beside_a_car_where_the_road_narrows() {
+    let (_, vehicle, reference) = oval();
+    let clearance = vehicle.clearance_m();
+    // A station with wide room on one side that closes within the 90 m the car ahead covers
+    // in 2 s: the end of a straight, where the raceline runs out to the edge before the turn.
+    let room_here = |s: f64| planner::pinch_room(&reference, s, 0.0, 0.0, 1.0, clearance);
+    let room_ahead = |s: f64| planner::pinch_room(&reference, s, 0.0, 45.0, 2.0, clearance);
+    let (s_opp, side) = (0..(reference.length() as usize / 5))
+        .map(|k| 5.0 * k as f64)
+        .find_map(|s| {
+            let (here, ahead) = (room_here(s), room_ahead(s));
+            if here.0 > 5.0 && ahead.0 < 1.0 {
+                Some((s, 1.0))
+            } else if here.1 > 5.0 && ahead.1 < 1.0 {
+                Some((s, -1.0))
+            } else {
+                None
+            }
+        })
+        .expect("the oval has a straight whose raceline runs out to an edge");
+    let config = PlannerConfig::default();
+    let ego = FrenetState { s: s_opp - 8.0, s_dot: 46.0, n: 4.0 * side, ..FrenetState::default() };
+    let opp = FrenetState { s: s_opp, s_dot: 45.0, ..FrenetState::default() };
+    let prediction = Prediction::constant_speed(&opp, &config.times(), 4.9, 1.93);
+    let mut pinched = config;
+    pinched.costs.proximity_pinch_s = 2.0;
+    let plan = |config: &PlannerConfig| {
+        planner::plan(&reference, &vehicle, config, &ego, std::slice::from_ref(&prediction), &WeightSet::NR)
+    };
+    let (a, b) = (plan(&config), plan(&pinched));
+    assert_eq!(a.candidates.count, b.candidates.count);
+    let mut most: f64 = 1.0;
+    for c in 0..a.candidates.count {
+        let (ta, tb) = (a.candidates.terms[c], b.candidates.terms[c]);
+        assert!(tb.proximity >= ta.proximity, "candidate {c}: {} -> {}", ta.proximity, tb.proximity);
+        for (x, y) in
+            [(ta.raceline, tb.raceline), (ta.velocity, tb.velocity), (ta.acceleration, tb.acceleration)]
+        {
+            assert_eq!(x.to_bits(), y.to_bits(), "candidate {c}");
+        }
+        if ta.proximity > 1e-9 {
+            most = most.max(tb.proximity / ta.proximity);
+        }
+    }
+    // 4 m beside at k_n = 0.05 the Gaussian's lateral factor is exp(−0.05·4²) = 0.45; capped
+    // to under 1 m it is above exp(−0.05) = 0.95, so a candidate that stays beside rises more
+    // than 2× (2.21 when written).
+    assert!(most > 2.0, "largest rise of the proximity term: {most}");
+}
+
+/// A raceline scale multiplies the raceline term of every candidate and leaves the others.
+#[wasm_bindgen_test(unsupported = test)]
+fn the_raceline_scale_multiplies_the_raceline_term() {
+    let (_, vehicle, reference) = oval();
+    let (ego, opp, config) = ego_and_opponent(&reference, 25.0, 2.0);
+    let plan = |scale: f64| {
+        let mut config = config;
+        config.costs.raceline_scale = scale;
+        planner::plan(&reference, &vehicle, &config, &ego, std::slice::from_ref(&opp), &WeightSet::AG)
+    };
+    let (one, ninth) = (plan(1.0), plan(1.0 / 9.0));
+    let mut compared = 0;
+    for c in 0..one.candidates.count {
+        let (a, b) = (one.candidates.terms[c], ninth.candidates.terms[c]);
+        assert_eq!(a.velocity.to_bits(), b.velocity.to_bits(), "candidate {c}");
+        if one.candidates.failure[c].is_none() {
+            assert!((b.raceline - a.raceline / 9.0).abs() <= 1e-12 * a.raceline.max(1.0), "candidate {c}");
+            compared += usize::from(a.raceline > 1.0);
+        }
+    }
+    assert!(compared > 50, "{compared} candidates compared");
+}

@@ -7,13 +7,14 @@
 //!
 //! Cost terms (unweighted; the weight set multiplies them):
 //! - c_rl = n²·t/T: squared offset from the raceline, ramped in so the start (fixed by the
-//!   previous plan) is not charged;
+//!   previous plan) is not charged (times [`CostScales::raceline_scale`], 1 by default);
 //! - c_v = (v − v_ref)², over-speed counted 4× (2× on the difference);
 //! - c_a = (u/u_max)⁸ of tyre utilisation u: negligible at moderate use, steep near the limit
 //!   (the hard check still rejects u > 1);
 //! - c_pr = Σ_opp exp(−k_s·Δs² − k_n·Δn²)·exp(−k_f(t/T)²), Δs wrapped at the lap, with
 //!   k_s = 0.012 1/m², k_n = 0.05 1/m² (σ ≈ 6.5 m along, 3.2 m across: a car alongside counts)
-//!   and k_f = 4;
+//!   and k_f = 4; optionally |Δn| capped by the room beside the opponent ahead of it
+//!   ([`CostScales::proximity_pinch_s`], off by default);
 //! - c_c = Σ_opp 10·(|Δv| + 1 m/s)/max(t, 0.1 s)² at points where the footprints overlap in the
 //!   Frenet frame (|Δs| < (L₁+L₂)/2 + margin, |Δn| < (W₁+W₂)/2 + margin): soon and fast is worst.
 //!   The factor 10 makes an overlap 0.1 s ahead cost AG (w_c = 1) about as much as a few m/s
@@ -46,6 +47,14 @@ pub struct CostScales {
     /// table in the README was measured with; see the README's simulator calibration for what
     /// 15 m/s does.
     pub proximity_headway_mps: f64,
+    /// Factor on the raceline term c_rl (1: the term as the module docs define it).
+    pub raceline_scale: f64,
+    /// Look-ahead τ_p of the proximity term's pinch, s. When positive, the lateral distance the
+    /// proximity Gaussian sees beside an opponent is capped by the room the road leaves beside
+    /// it on that side anywhere over its next τ_p seconds of travel (its offset held): a car
+    /// beside another where the road narrows ahead counts as if in line with it. 0 (the
+    /// default) turns the cap off. See [`pinch_room`] and the README's simulator calibration.
+    pub proximity_pinch_s: f64,
 }
 
 impl CostScales {
@@ -71,8 +80,38 @@ impl Default for CostScales {
             proximity_fade: 4.0,
             collision_scale: 10.0,
             proximity_headway_mps: f64::INFINITY,
+            raceline_scale: 1.0,
+            proximity_pinch_s: 0.0,
         }
     }
+}
+
+/// Road samples of [`pinch_room`] over its look-ahead (both ends included).
+const PINCH_SAMPLES: usize = 5;
+
+/// The room for a car centre left and right of an opponent at arc length `s` (m), offset `n`
+/// (m) and speed `v` (m/s): the smallest, over the opponent's next `look_s` seconds at that
+/// speed and offset, of the distance from its offset to the left and the right limit of the
+/// centre (the edge less `clearance`, m), each at least 0. Both are infinite when `look_s` is
+/// not positive, so a cap by them changes nothing.
+pub fn pinch_room(
+    reference: &ReferenceLine,
+    s: f64,
+    n: f64,
+    v: f64,
+    look_s: f64,
+    clearance: f64,
+) -> (f64, f64) {
+    if look_s <= 0.0 {
+        return (f64::INFINITY, f64::INFINITY);
+    }
+    let mut room = (f64::INFINITY, f64::INFINITY);
+    for q in 0..PINCH_SAMPLES {
+        let road = reference.road(s + v * look_s * q as f64 / (PINCH_SAMPLES - 1) as f64);
+        room.0 = room.0.min((road.w_left - clearance - n).max(0.0));
+        room.1 = room.1.min((n - (clearance - road.w_right)).max(0.0));
+    }
+    room
 }
 
 /// The five integrated, unweighted cost terms of one candidate.

@@ -36,6 +36,9 @@ struct Opponent {
     v: f64,
     /// Centre distance across below which the footprints (plus the margin) overlap, m.
     reach_n: f64,
+    /// The room left and right of the opponent ahead of it (see [`evaluate::pinch_room`]):
+    /// the caps on the lateral distance its proximity Gaussian sees on either side, m.
+    pinch: (f64, f64),
 }
 
 /// Per-station values shared by every candidate of a group.
@@ -164,7 +167,16 @@ fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) 
             let ds = wrapped_gap(opp.s[k] - st.lon[0], lap);
             let reach_s = 0.5 * (vehicle.length_m + opp.length_m) + scales.collision_margin_m;
             let gap = scales.proximity_gap(ds, st.lon[1]);
+            let pinch = evaluate::pinch_room(
+                reference,
+                opp.s[k],
+                opp.n[k],
+                opp.v[k],
+                scales.proximity_pinch_s,
+                clearance,
+            );
             Opponent {
+                pinch,
                 gaussian: libm::exp(-scales.proximity_ks * gap * gap) * fade,
                 overlaps_s: ds.abs() < reach_s,
                 n: opp.n[k],
@@ -278,7 +290,7 @@ fn evaluate_portable(
         // Running them cheapest first puts those together, so whole chunks of them never run,
         // and the lanes the bound stops later, as their other terms grow, end up together too.
         for chunk in group.lat.chunks(LANES) {
-            let raceline = raceline_integral(&Coefficients::new(chunk), times);
+            let raceline = raceline_integral(&Coefficients::new(chunk), times, inputs.scales.raceline_scale);
             ws.raceline.extend_from_slice(&raceline[..chunk.len()]);
         }
         order.sort_by(|&a, &b| ws.raceline[a].total_cmp(&ws.raceline[b]));
@@ -413,14 +425,14 @@ impl Accumulator {
 /// ∫ c_rl dt of every lane over the whole horizon, with the same operations in the same order
 /// as [`point`] sums it for a lane that passes every point, so the two agree to the bit.
 #[inline(always)]
-fn raceline_integral(coeffs: &Coefficients, times: &[f64]) -> Lanes {
+fn raceline_integral(coeffs: &Coefficients, times: &[f64], scale: f64) -> Lanes {
     let horizon = times[times.len() - 1];
     let mut sum = [0.0; LANES];
     for (k, &t) in times.iter().enumerate() {
         let w = trapezoid_weight(k, times);
         let n = coeffs.value(t);
         for i in 0..LANES {
-            sum[i] += raceline_cost(w, n[i], t, horizon);
+            sum[i] += raceline_cost(w, n[i], t, horizon, scale);
         }
     }
     sum
@@ -494,8 +506,9 @@ fn trapezoid_weight(k: usize, times: &[f64]) -> f64 {
 /// c_rl at lateral offset `n` (m) and time `t` (s), ramped in over `horizon` (s), times the
 /// point's trapezoid weight `w` (s), m²·s.
 #[inline(always)]
-fn raceline_cost(w: f64, n: f64, t: f64, horizon: f64) -> f64 {
-    w * n * n * t / horizon
+fn raceline_cost(w: f64, n: f64, t: f64, horizon: f64, scale: f64) -> f64 {
+    // With the default scale of 1, scale·w is w exactly: the same bits as without the scale.
+    scale * w * n * n * t / horizon
 }
 
 /// One point of every lane: the five checks and, for the lanes still alive that pass them, the
@@ -554,7 +567,7 @@ fn point(
         let n = n[i];
         let u2 = u[i] * u[i];
         let u8 = u2 * u2 * u2 * u2;
-        costs[0][i] = raceline_cost(w, n, st.t, horizon);
+        costs[0][i] = raceline_cost(w, n, st.t, horizon, scales.raceline_scale);
         costs[1][i] = velocity_cost(w, p.v[i], st.road.v_ref, scales.overspeed_factor);
         costs[2][i] = w * u8;
     }
@@ -564,10 +577,27 @@ fn point(
     let (mut c_pr, mut c_c) = ([0.0; LANES], [0.0; LANES]);
     for opp in near {
         if opp.gaussian > NEGLIGIBLE {
-            let arg: Lanes = std::array::from_fn(|i| {
-                let dn = opp.n - n[i];
-                -scales.proximity_kn * dn * dn
-            });
+            let arg: Lanes = if scales.proximity_pinch_s > 0.0 {
+                let (left, right) = opp.pinch;
+                std::array::from_fn(|i| {
+                    // Beside the opponent no farther than the road ahead of it leaves room for;
+                    // compares as selects, since f64::min is a call on wasm32.
+                    let dn = opp.n - n[i];
+                    let dn = if dn < 0.0 {
+                        if -dn < left { -dn } else { left }
+                    } else if dn < right {
+                        dn
+                    } else {
+                        right
+                    };
+                    -scales.proximity_kn * dn * dn
+                })
+            } else {
+                std::array::from_fn(|i| {
+                    let dn = opp.n - n[i];
+                    -scales.proximity_kn * dn * dn
+                })
+            };
             let e = lane_exp::exp(&arg);
             // A lane that is not live only ever adds +0, leaving its +0 sum as is.
             for i in 0..LANES {

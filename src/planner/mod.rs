@@ -16,12 +16,13 @@ mod polynomial;
 mod prediction;
 mod reference;
 mod sampling;
+mod scale_overrides;
 pub mod violation;
 mod weights;
 
 pub use evaluate::{
-    CostScales, PointKinematics, Station, TermCosts, first_failed_check, kinematics, recovery_band,
-    utilisation,
+    CostScales, PointKinematics, Station, TermCosts, first_failed_check, kinematics, pinch_room,
+    recovery_band, utilisation,
 };
 pub use polynomial::Polynomial;
 pub use prediction::Prediction;

@@ -1,7 +1,8 @@
 //! `overtake campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd[,rl]
-//! [--policy FILE.safetensors] [--scenarios N] [--seed N] [--threads N] [--json]`: the paper's
-//! Table I for one track and opponent kind; `rl` runs the trained policy of `--policy` (default:
-//! the shipped one). With `--shard K/N [--out FILE.json]` it runs every N-th scenario from the
+//! [--policy FILE.safetensors] [--scenarios N] [--seed N] [--threads N] [--scales K=V,...]
+//! [--json]`: the paper's Table I for one track and opponent kind; `rl` runs the trained policy
+//! of `--policy` (default: the shipped one); `--scales` changes the planner's cost scalings
+//! for every car (calibration runs). With `--shard K/N [--out FILE.json]` it runs every N-th scenario from the
 //! K-th and writes a part file for `overtake merge`.
 
 use std::collections::BTreeMap;
@@ -17,7 +18,18 @@ use crate::output::MAX_SCENARIOS;
 use crate::{inputs, output};
 
 const SPEC: Spec = Spec {
-    options: &["track", "opponent", "modes", "policy", "scenarios", "seed", "threads", "shard", "out"],
+    options: &[
+        "track",
+        "opponent",
+        "modes",
+        "policy",
+        "scenarios",
+        "seed",
+        "threads",
+        "shard",
+        "out",
+        "scales",
+    ],
     flags: &["json"],
 };
 
@@ -45,6 +57,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         )));
     }
     let threads = output::threads(&parsed, "campaign")?;
+    let costs = inputs::scales(parsed.value("scales"), "campaign")?;
     let shard = parsed.value("shard").map(Shard::parse).transpose().map_err(|e| format!("campaign: {e}"))?;
     if shard.is_none() && parsed.value("out").is_some() {
         return Err(Failure::usage("campaign: --out FILE goes with --shard K/N (it names the part file)"));
@@ -71,7 +84,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         };
     let (id, track) = inputs::track_by_path_or_id(track_arg, "campaign")?;
     let name = track.name().to_owned();
-    let setup = inputs::setup(&id, track, "campaign")?;
+    let config = overtake::planner::PlannerConfig { costs, ..Default::default() };
+    let setup = inputs::setup_with(&id, track, config, "campaign")?;
     if let Some(shard) = shard {
         let mut inputs_map = BTreeMap::from([(id.clone(), track_identity(track_arg)?)]);
         if let Some(hash) = policy_hash {
@@ -90,7 +104,12 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
                 },
             }],
             inputs: inputs_map,
-            options: BTreeMap::new(),
+            // Parts planned with other scalings are other runs: merge refuses to mix them.
+            options: parsed
+                .value("scales")
+                .map(|_| ("scales".to_owned(), costs.to_text()))
+                .into_iter()
+                .collect(),
             distance_m: None,
         };
         let setups = BTreeMap::from([(id.clone(), setup)]);
@@ -122,11 +141,15 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "seed": spec.seed,
             "threads": threads,
             "wall_s": wall_s,
+            "scales": costs.to_text(),
             "rows": rows,
         });
         println!("{out}");
     } else {
         println!("{name} ({id}), {scenarios} scenarios per mode, seed {}", spec.seed);
+        if parsed.value("scales").is_some() {
+            println!("cost scalings {}", costs.to_text());
+        }
         print!("{}", campaign::table(opponent, &rows));
         println!("wall time {wall_s:.1} s on {threads} threads");
     }

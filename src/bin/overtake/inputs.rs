@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use overtake::geometry::SmoothLoop;
-use overtake::planner::{PlannerConfig, WeightSet};
+use overtake::planner::{CostScales, PlannerConfig, WeightSet};
 use overtake::sim::{Mode, OpponentKind, Setup};
 use overtake::track::{Track, reference, shipped};
 use overtake::vehicle::Vehicle;
@@ -82,8 +82,18 @@ pub fn track_by_path_or_id(value: &str, command: &str) -> Result<(String, Track)
 
 /// The world setup of `track` (id `id`) with the default planner grid.
 pub fn setup(id: &str, track: Track, command: &str) -> Result<std::sync::Arc<Setup>, Failure> {
+    setup_with(id, track, PlannerConfig::default(), command)
+}
+
+/// The world setup of `track` (id `id`) with the planner grid and cost scalings `config`.
+pub fn setup_with(
+    id: &str,
+    track: Track,
+    config: PlannerConfig,
+    command: &str,
+) -> Result<std::sync::Arc<Setup>, Failure> {
     let name = track.name().to_owned();
-    Setup::new(id, track, PlannerConfig::default())
+    Setup::new(id, track, config)
         .map(std::sync::Arc::new)
         .map_err(|e| Failure::usage(format!("{command}: {name}: {e}")))
 }
@@ -149,4 +159,14 @@ pub fn hash_bytes(bytes: &[u8]) -> String {
     let mut digest = overtake::sim::Digest::new();
     digest.write(bytes);
     digest.hex()
+}
+
+/// The default cost scalings with `--scales` (`name=value,...`) applied, if given.
+pub fn scales(value: Option<&str>, command: &str) -> Result<CostScales, Failure> {
+    match value {
+        None => Ok(CostScales::default()),
+        Some(text) => CostScales::default()
+            .with_overrides(text)
+            .map_err(|e| Failure::usage(format!("{command}: --scales: {e}"))),
+    }
 }

@@ -1,5 +1,6 @@
 //! `overtake lap --track FILE --mode nr|ag|cd|custom [--weights W,W,W,W,W] [--relative]
-//! [--vehicle FILE] [--json]`: one car, one lap from s = 0 with a static weight set.
+//! [--scales K=V,...] [--vehicle FILE] [--json]`: one car, one lap from s = 0 with a static
+//! weight set (and, with `--scales`, other cost scalings).
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -12,7 +13,8 @@ use crate::args::{self, Spec};
 use crate::failure::Failure;
 use crate::inputs;
 
-const SPEC: Spec = Spec { options: &["track", "mode", "vehicle", "weights"], flags: &["json", "relative"] };
+const SPEC: Spec =
+    Spec { options: &["track", "mode", "vehicle", "weights", "scales"], flags: &["json", "relative"] };
 
 /// Runs `overtake lap` with the arguments after the subcommand name.
 pub fn main(argv: &[String]) -> Result<(), Failure> {
@@ -27,9 +29,10 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         (name, None) => WeightSet::preset(name)
             .ok_or_else(|| Failure::usage(format!("lap: --mode `{name}` must be nr, ag, cd or custom")))?,
     };
+    let costs = inputs::scales(parsed.value("scales"), "lap")?;
     let track = inputs::track(&parsed, "lap")?;
     let vehicle = inputs::vehicle(&parsed, "lap")?;
-    let config = PlannerConfig { relative: parsed.flag("relative"), ..PlannerConfig::default() };
+    let config = PlannerConfig { relative: parsed.flag("relative"), costs, ..PlannerConfig::default() };
     let name = track.name().to_owned();
     let id = parsed.value("track").map_or_else(|| "track".to_owned(), shipped::id_from_path);
     let opponent = vehicle.with_acceleration_scale(sim::OPPONENT_ACCELERATION_SHARE, "opponent");

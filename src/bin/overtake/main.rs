@@ -46,8 +46,8 @@ commands:
   author --layout FILE --out FILE.json          build a track file from a layout of straights and arcs
   lap-time --track FILE [--line raceline|centerline] [--vehicle FILE] [--json]
                                                 lap time of the speed profile
-  lap --track FILE --mode nr|ag|cd|custom [--weights W,W,W,W,W] [--relative] [--vehicle FILE] [--json]
-                                                one car drives one lap with the planner
+  lap --track FILE --mode nr|ag|cd|custom [--weights W,W,W,W,W] [--relative] [--scales K=V,...]
+      [--vehicle FILE] [--json]                 one car drives one lap with the planner
   bench planner [--grid 15x40] [--relative] [--track FILE] [--runs N] [--json]
                                                 time one planning cycle with one opponent ahead
   run (--link TEXT | --scenario FILE.json | --track FILE|ID [--mode nr|ag|cd|custom] [--weights W,..]
@@ -55,8 +55,8 @@ commands:
       [--distance M] [--no-respawn]) [--track FILE] [--trace FILE.csv|FILE.json] [--json]
                                                 run one scenario; print its metrics, link and digest
   campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd[,rl] [--policy FILE]
-      [--scenarios N] [--seed N] [--threads N] [--shard K/N [--out PART.json]] [--json]
-                                                the paper's Table I for one track and opponent kind
+      [--scenarios N] [--seed N] [--threads N] [--scales K=V,...] [--shard K/N [--out PART.json]]
+      [--json]                                  the paper's Table I for one track and opponent kind
   reproduce --tracks DIR [--quick] [--out FILE.md] [--shard K/N] [--threads N] [--policy FILE]
       [--scenarios N] [--distance M] [--wasm-timings FILE] [--json]
                                                 the paper's Tables I-III, runtime and a sweep of DIR
