@@ -15,79 +15,46 @@ struct Field {
     max: f64,
 }
 
+impl Field {
+    /// A scaling that takes any finite value from 0 up.
+    const fn new(
+        name: &'static str,
+        what: &'static str,
+        get: fn(&CostScales) -> f64,
+        set: fn(&mut CostScales, f64),
+    ) -> Field {
+        Field { name, what, get, set, infinite_ok: false, max: f64::MAX }
+    }
+
+    /// The same, at most `max`.
+    const fn at_most(self, max: f64) -> Field {
+        Field { max, ..self }
+    }
+
+    /// The same, +∞ allowed too.
+    const fn or_infinite(self) -> Field {
+        Field { infinite_ok: true, max: f64::INFINITY, ..self }
+    }
+}
+
+/// The [`Field`] of `CostScales::$field`, called `$name` in texts.
+macro_rules! field {
+    ($name:literal, $field:ident, $what:literal) => {
+        Field::new($name, $what, |c| c.$field, |c, v| c.$field = v)
+    };
+}
+
 const FIELDS: [Field; 9] = [
-    Field {
-        name: "k_s",
-        what: "longitudinal decay of the proximity Gaussian, 1/m²",
-        get: |c| c.proximity_ks,
-        set: |c, v| c.proximity_ks = v,
-        infinite_ok: false,
-        max: f64::MAX,
-    },
-    Field {
-        name: "k_n",
-        what: "lateral decay of the proximity Gaussian, 1/m²",
-        get: |c| c.proximity_kn,
-        set: |c, v| c.proximity_kn = v,
-        infinite_ok: false,
-        max: f64::MAX,
-    },
-    Field {
-        name: "margin",
-        what: "extra distance of the collision footprints, m",
-        get: |c| c.collision_margin_m,
-        set: |c, v| c.collision_margin_m = v,
-        infinite_ok: false,
-        max: 10.0,
-    },
-    Field {
-        name: "overspeed",
-        what: "factor on the squared speed excess",
-        get: |c| c.overspeed_factor,
-        set: |c, v| c.overspeed_factor = v,
-        infinite_ok: false,
-        max: f64::MAX,
-    },
-    Field {
-        name: "fade",
-        what: "fade k_f of the proximity term over the horizon",
-        get: |c| c.proximity_fade,
-        set: |c, v| c.proximity_fade = v,
-        infinite_ok: false,
-        max: f64::MAX,
-    },
-    Field {
-        name: "collision",
-        what: "scale of the collision term",
-        get: |c| c.collision_scale,
-        set: |c, v| c.collision_scale = v,
-        infinite_ok: false,
-        max: f64::MAX,
-    },
-    Field {
-        name: "headway",
-        what: "headway speed of the proximity Gaussian, m/s (inf: off)",
-        get: |c| c.proximity_headway_mps,
-        set: |c, v| c.proximity_headway_mps = v,
-        infinite_ok: true,
-        max: f64::INFINITY,
-    },
-    Field {
-        name: "raceline",
-        what: "factor on the raceline term",
-        get: |c| c.raceline_scale,
-        set: |c, v| c.raceline_scale = v,
-        infinite_ok: false,
-        max: f64::MAX,
-    },
-    Field {
-        name: "pinch",
-        what: "look-ahead of the proximity pinch, s (0: off)",
-        get: |c| c.proximity_pinch_s,
-        set: |c, v| c.proximity_pinch_s = v,
-        infinite_ok: false,
-        max: 10.0,
-    },
+    field!("k_s", proximity_ks, "longitudinal decay of the proximity Gaussian, 1/m²"),
+    field!("k_n", proximity_kn, "lateral decay of the proximity Gaussian, 1/m²"),
+    field!("margin", collision_margin_m, "extra distance of the collision footprints, m").at_most(10.0),
+    field!("overspeed", overspeed_factor, "factor on the squared speed excess"),
+    field!("fade", proximity_fade, "fade k_f of the proximity term over the horizon"),
+    field!("collision", collision_scale, "scale of the collision term"),
+    field!("headway", proximity_headway_mps, "headway speed of the proximity Gaussian, m/s (inf: off)")
+        .or_infinite(),
+    field!("raceline", raceline_scale, "factor on the raceline term"),
+    field!("pinch", proximity_pinch_s, "look-ahead of the proximity pinch, s (0: off)").at_most(10.0),
 ];
 
 impl CostScales {
