@@ -80,6 +80,10 @@ pub struct Workspace {
     velocity: Vec<f64>,
     /// Lanes the plan has run through the speed-only pass so far, and how many of them it stopped.
     speed_pass: [usize; 2],
+    /// `pinch[k * count + o]`: opponent o's pinch room at station k (see [`Opponent::pinch`]).
+    /// It depends on the opponent's prediction alone, so it is found once per plan and kept
+    /// across groups, as far as their stations have reached.
+    pinch: Vec<(f64, f64)>,
 }
 
 impl Workspace {
@@ -96,6 +100,7 @@ impl Workspace {
             raceline: Vec::new(),
             velocity: Vec::new(),
             speed_pass: [0, 0],
+            pinch: Vec::new(),
         }
     }
 }
@@ -163,20 +168,24 @@ fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) 
             soon2: soon * soon,
         });
         let fade = libm::exp(-scales.proximity_fade * (st.t / horizon) * (st.t / horizon));
-        ws.opponents.extend(opponents.iter().map(|opp| {
+        if ws.pinch.len() == k * opponents.len() {
+            ws.pinch.extend(opponents.iter().map(|opp| {
+                evaluate::pinch_room(
+                    reference,
+                    opp.s[k],
+                    opp.n[k],
+                    opp.v[k],
+                    scales.proximity_pinch_s,
+                    clearance,
+                )
+            }));
+        }
+        ws.opponents.extend(opponents.iter().enumerate().map(|(o, opp)| {
             let ds = wrapped_gap(opp.s[k] - st.lon[0], lap);
             let reach_s = 0.5 * (vehicle.length_m + opp.length_m) + scales.collision_margin_m;
             let gap = scales.proximity_gap(ds, st.lon[1]);
-            let pinch = evaluate::pinch_room(
-                reference,
-                opp.s[k],
-                opp.n[k],
-                opp.v[k],
-                scales.proximity_pinch_s,
-                clearance,
-            );
             Opponent {
-                pinch,
+                pinch: ws.pinch[k * opponents.len() + o],
                 gaussian: libm::exp(-scales.proximity_ks * gap * gap) * fade,
                 overlaps_s: ds.abs() < reach_s,
                 n: opp.n[k],
@@ -429,10 +438,10 @@ fn raceline_integral(coeffs: &Coefficients, times: &[f64], scale: f64) -> Lanes 
     let horizon = times[times.len() - 1];
     let mut sum = [0.0; LANES];
     for (k, &t) in times.iter().enumerate() {
-        let w = trapezoid_weight(k, times);
+        let w = scale * trapezoid_weight(k, times);
         let n = coeffs.value(t);
         for i in 0..LANES {
-            sum[i] += raceline_cost(w, n[i], t, horizon, scale);
+            sum[i] += raceline_cost(w, n[i], t, horizon);
         }
     }
     sum
@@ -503,12 +512,12 @@ fn trapezoid_weight(k: usize, times: &[f64]) -> f64 {
     if k == 0 || k == last { 0.5 * dt } else { dt }
 }
 
-/// c_rl at lateral offset `n` (m) and time `t` (s), ramped in over `horizon` (s), times the
-/// point's trapezoid weight `w` (s), m²·s.
+/// c_rl at lateral offset `n` (m) and time `t` (s), ramped in over `horizon` (s), times `w`:
+/// the point's trapezoid weight (s) times the raceline scale, which at its default of 1 leaves
+/// the weight's bits as they are. m²·s.
 #[inline(always)]
-fn raceline_cost(w: f64, n: f64, t: f64, horizon: f64, scale: f64) -> f64 {
-    // With the default scale of 1, scale·w is w exactly: the same bits as without the scale.
-    scale * w * n * n * t / horizon
+fn raceline_cost(w: f64, n: f64, t: f64, horizon: f64) -> f64 {
+    w * n * n * t / horizon
 }
 
 /// One point of every lane: the five checks and, for the lanes still alive that pass them, the
@@ -538,6 +547,7 @@ fn point(
     let no_progress = st.lon[1] <= 0.0;
     let (half_l, half_w) = (0.5 * vehicle.length_m, 0.5 * vehicle.width_m);
     let w = sh.weight;
+    let w_raceline = scales.raceline_scale * w;
     // 0: passes; otherwise 1 + the index in Check::ALL. Later assignments win, so the checks
     // are applied last-tested first. 64-bit codes have the width of the f64 compares they come
     // from, so the loop vectorises.
@@ -567,7 +577,7 @@ fn point(
         let n = n[i];
         let u2 = u[i] * u[i];
         let u8 = u2 * u2 * u2 * u2;
-        costs[0][i] = raceline_cost(w, n, st.t, horizon, scales.raceline_scale);
+        costs[0][i] = raceline_cost(w_raceline, n, st.t, horizon);
         costs[1][i] = velocity_cost(w, p.v[i], st.road.v_ref, scales.overspeed_factor);
         costs[2][i] = w * u8;
     }
@@ -577,27 +587,17 @@ fn point(
     let (mut c_pr, mut c_c) = ([0.0; LANES], [0.0; LANES]);
     for opp in near {
         if opp.gaussian > NEGLIGIBLE {
-            let arg: Lanes = if scales.proximity_pinch_s > 0.0 {
-                let (left, right) = opp.pinch;
-                std::array::from_fn(|i| {
-                    // Beside the opponent no farther than the road ahead of it leaves room for;
-                    // compares as selects, since f64::min is a call on wasm32.
-                    let dn = opp.n - n[i];
-                    let dn = if dn < 0.0 {
-                        if -dn < left { -dn } else { left }
-                    } else if dn < right {
-                        dn
-                    } else {
-                        right
-                    };
-                    -scales.proximity_kn * dn * dn
-                })
-            } else {
-                std::array::from_fn(|i| {
-                    let dn = opp.n - n[i];
-                    -scales.proximity_kn * dn * dn
-                })
-            };
+            let (left, right) = opp.pinch;
+            let arg: Lanes = std::array::from_fn(|i| {
+                // Beside the opponent no farther than the road ahead of it leaves room for (an
+                // infinite room with the pinch off: |Δn| as it is). Compares as selects, since
+                // f64::min is a call on wasm32.
+                let dn = opp.n - n[i];
+                let room = if dn < 0.0 { left } else { right };
+                let dn = dn.abs();
+                let dn = if dn > room { room } else { dn };
+                -scales.proximity_kn * dn * dn
+            });
             let e = lane_exp::exp(&arg);
             // A lane that is not live only ever adds +0, leaving its +0 sum as is.
             for i in 0..LANES {
