@@ -2,8 +2,9 @@
 //! at which the ego last had a feasible candidate free of predicted overlap, how many steps
 //! before the contact that was, how many fallback steps (no feasible candidate) came after it,
 //! and the ego's and opponent's states at both steps. Run with
-//! `cargo run --release --example contacts -- TRACK raceline|reactive nr|ag|cd [SCENARIOS] [SEED]`
-//! (defaults 40 and 1, the campaign's own scenarios). The README's simulator calibration quotes it.
+//! `cargo run --release --example contacts -- TRACK raceline|reactive nr|ag|cd [SCENARIOS] [SEED] [SCALES]`
+//! (defaults 40, 1 and none, the campaign's own scenarios; SCALES is the text of `campaign
+//! --scales`, e.g. `k_n=0.1,pinch=2.5`). The README's simulator calibration quotes it.
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() {
@@ -15,7 +16,7 @@ fn main() {
 
 #[cfg(not(target_arch = "wasm32"))]
 fn run() -> Result<(), String> {
-    use overtake::planner::{FrenetState, PlannerConfig, WeightSet};
+    use overtake::planner::{CostScales, FrenetState, PlannerConfig, WeightSet};
     use overtake::sim::campaign::{self, CampaignSpec};
     use overtake::sim::scenario::{Mode, OpponentKind};
     use overtake::sim::{Setup, World};
@@ -23,7 +24,7 @@ fn run() -> Result<(), String> {
     use std::sync::Arc;
 
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: contacts TRACK raceline|reactive nr|ag|cd [SCENARIOS] [SEED]";
+    let usage = "usage: contacts TRACK raceline|reactive nr|ag|cd [SCENARIOS] [SEED] [SCALES]";
     let [path, opponent, mode, ..] = args.as_slice() else { return Err(usage.into()) };
     let number = |i: usize, default: u64, name: &str| -> Result<u64, String> {
         args.get(i).map_or(Ok(default), |v| v.parse().map_err(|_| format!("{name}: not a count: {v:?}")))
@@ -34,7 +35,11 @@ fn run() -> Result<(), String> {
     let weights =
         WeightSet::preset(mode).ok_or_else(|| format!("mode: expected nr, ag or cd, got {mode:?}"))?;
     let track = Track::load(std::path::Path::new(path)).map_err(|e| format!("track {path}: {e}"))?;
-    let setup = Arc::new(Setup::new("contacts", track, PlannerConfig::default())?);
+    let costs = match args.get(5) {
+        Some(text) => CostScales::default().with_overrides(text).map_err(|e| format!("SCALES: {e}"))?,
+        None => CostScales::default(),
+    };
+    let setup = Arc::new(Setup::new("contacts", track, PlannerConfig { costs, ..PlannerConfig::default() })?);
     let mode = Mode::Custom(weights);
     let spec = CampaignSpec { scenarios, seed, opponent, modes: vec![mode], threads: 1 };
     let line = setup.ego_reference.line();
