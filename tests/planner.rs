@@ -331,6 +331,53 @@ fn a_headway_speed_raises_the_proximity_term_behind_a_fast_car() {
     assert!(median > 10.0, "median ratio {median} (18 when written)");
 }
 
+#[test]
+fn the_rear_factor_stretches_gaps_to_cars_behind_only() {
+    let scales = planner::CostScales { proximity_rear_factor: 3.0, ..planner::CostScales::default() };
+    assert_eq!(scales.proximity_gap(-7.0, 20.0), -21.0);
+    assert_eq!(scales.proximity_gap(7.0, 20.0), 7.0);
+    assert_eq!(scales.proximity_gap(0.0, 20.0), 0.0);
+    let ignored = planner::CostScales { proximity_rear_factor: f64::INFINITY, ..scales };
+    assert_eq!(ignored.proximity_gap(-7.0, 20.0), f64::NEG_INFINITY);
+    assert_eq!(planner::CostScales::default().proximity_gap(-7.0, 20.0), -7.0);
+}
+
+/// A car 8 m behind on the oval's straight at the same speed: with the rear factor, no
+/// candidate's proximity term rises and many halve; with followers ignored, the chosen plan
+/// (which stays ahead) has none; the chosen plan keeps at least as much speed, and the other
+/// terms keep their bits.
+#[wasm_bindgen_test(unsupported = test)]
+fn the_rear_factor_lowers_the_proximity_of_a_car_behind() {
+    let (_, vehicle, reference) = oval();
+    let config = PlannerConfig::default();
+    let s = straight_s(&reference) - 150.0;
+    let ego = FrenetState { s, s_dot: 35.0, ..FrenetState::default() };
+    let follower = FrenetState { s: s - 8.0, s_dot: 35.0, n: 0.5, ..FrenetState::default() };
+    let prediction = Prediction::constant_speed(&follower, &config.times(), 4.9, 1.93);
+    let plan = |rear: f64| {
+        let mut config = config;
+        config.costs.proximity_rear_factor = rear;
+        planner::plan(&reference, &vehicle, &config, &ego, std::slice::from_ref(&prediction), &WeightSet::NR)
+    };
+    let (plain, rear, ignored) = (plan(1.0), plan(3.0), plan(f64::INFINITY));
+    let mut lowered = 0;
+    for c in 0..plain.candidates.count {
+        let (a, b, z) = (plain.candidates.terms[c], rear.candidates.terms[c], ignored.candidates.terms[c]);
+        assert!(b.proximity <= a.proximity, "candidate {c}: {} -> {}", a.proximity, b.proximity);
+        assert!(z.proximity <= b.proximity, "candidate {c}: {} -> {}", b.proximity, z.proximity);
+        for (x, y) in [(a.raceline, b.raceline), (a.velocity, b.velocity), (a.collision, b.collision)] {
+            assert_eq!(x.to_bits(), y.to_bits(), "candidate {c}");
+        }
+        if a.proximity > 1e-6 && b.proximity < 0.5 * a.proximity {
+            lowered += 1;
+        }
+    }
+    assert!(lowered > plain.candidates.count / 4, "{lowered} of {} halved", plain.candidates.count);
+    assert_eq!(ignored.candidates.terms[ignored.chosen].proximity, 0.0);
+    let end_speed = |p: &planner::Plan| p.state_at(config.horizon_s).s_dot;
+    assert!(end_speed(&rear) >= end_speed(&plain), "{} -> {}", end_speed(&plain), end_speed(&rear));
+}
+
 /// The pinch room beside a car: infinite with no look-ahead; with one, the room to the edge's
 /// clearance at the car's own station, shrinking (never growing) as the look-ahead lengthens.
 #[wasm_bindgen_test(unsupported = test)]

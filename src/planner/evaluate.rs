@@ -55,6 +55,12 @@ pub struct CostScales {
     /// beside another where the road narrows ahead counts as if in line with it. 0 (the
     /// default) turns the cap off. See [`pinch_room`] and the README's simulator calibration.
     pub proximity_pinch_s: f64,
+    /// Factor r on the gap to an opponent *behind*: its Δs enters the proximity Gaussian as
+    /// r·Δs. Above 1 a follower weighs less than a car as far ahead, so a planner does not brake
+    /// to let a car behind go by (which invites it into the planner's rear). 1 (the default)
+    /// keeps the symmetric Gaussian; +∞ ignores followers in this term (the collision term
+    /// still sees them). See the README's simulator calibration.
+    pub proximity_rear_factor: f64,
 }
 
 impl CostScales {
@@ -64,6 +70,8 @@ impl CostScales {
     pub fn proximity_gap(&self, ds: f64, s_dot: f64) -> f64 {
         if ds > 0.0 && s_dot > self.proximity_headway_mps {
             ds * self.proximity_headway_mps / s_dot
+        } else if ds < 0.0 && self.proximity_rear_factor != 1.0 {
+            ds * self.proximity_rear_factor
         } else {
             ds
         }
@@ -82,6 +90,7 @@ impl Default for CostScales {
             proximity_headway_mps: f64::INFINITY,
             raceline_scale: 1.0,
             proximity_pinch_s: 0.0,
+            proximity_rear_factor: 1.0,
         }
     }
 }

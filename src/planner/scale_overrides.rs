@@ -44,7 +44,7 @@ macro_rules! field {
     };
 }
 
-const FIELDS: [Field; 9] = [
+const FIELDS: [Field; 10] = [
     field!("k_s", proximity_ks, "longitudinal decay of the proximity Gaussian, 1/m²"),
     field!("k_n", proximity_kn, "lateral decay of the proximity Gaussian, 1/m²"),
     field!("margin", collision_margin_m, "extra distance of the collision footprints, m").at_most(10.0),
@@ -55,12 +55,14 @@ const FIELDS: [Field; 9] = [
         .or_infinite(),
     field!("raceline", raceline_scale, "factor on the raceline term"),
     field!("pinch", proximity_pinch_s, "look-ahead of the proximity pinch, s (0: off)").at_most(10.0),
+    field!("rear", proximity_rear_factor, "factor on the proximity gap to a car behind (inf: ignored)")
+        .or_infinite(),
 ];
 
 impl CostScales {
     /// `self` with the scalings named in `text` (`name=value` pairs, comma-separated) replaced.
     /// Names: `k_s`, `k_n`, `margin`, `overspeed`, `fade`, `collision`, `headway` (which takes
-    /// `inf`), `raceline` and `pinch`; see [`CostScales`] for their units. An unknown or
+    /// `inf`), `raceline`, `pinch` and `rear` (which takes `inf`); see [`CostScales`] for their units. An unknown or
     /// repeated name, a value that is not a number, or one out of range is an error naming the
     /// pair; `self` is left as it was.
     pub fn with_overrides(self, text: &str) -> Result<CostScales, String> {
@@ -118,20 +120,28 @@ mod tests {
     #[wasm_bindgen_test(unsupported = test)]
     fn overrides_replace_only_the_named_scalings() {
         let base = CostScales::default();
-        let changed = base.with_overrides("k_n=0.2, raceline=0.111,pinch=1.5,headway=inf").unwrap();
+        let changed = base.with_overrides("k_n=0.2, raceline=0.111,pinch=1.5,headway=inf,rear=3").unwrap();
         assert_eq!(changed.proximity_kn, 0.2);
         assert_eq!(changed.raceline_scale, 0.111);
         assert_eq!(changed.proximity_pinch_s, 1.5);
         assert_eq!(changed.proximity_headway_mps, f64::INFINITY);
+        assert_eq!(changed.proximity_rear_factor, 3.0);
         assert_eq!(
-            CostScales { proximity_kn: 0.05, raceline_scale: 1.0, proximity_pinch_s: 0.0, ..changed },
+            CostScales {
+                proximity_kn: 0.05,
+                raceline_scale: 1.0,
+                proximity_pinch_s: 0.0,
+                proximity_rear_factor: 1.0,
+                ..changed
+            },
             base
         );
     }
 
     #[wasm_bindgen_test(unsupported = test)]
     fn text_round_trips_every_scaling() {
-        let scales = CostScales::default().with_overrides("k_s=0.03,margin=1.25,headway=15,pinch=2").unwrap();
+        let scales =
+            CostScales::default().with_overrides("k_s=0.03,margin=1.25,headway=15,pinch=2,rear=inf").unwrap();
         assert_eq!(CostScales::default().with_overrides(&scales.to_text()).unwrap(), scales);
         assert!(CostScales::default().to_text().starts_with("k_s=0.012,k_n=0.05,margin=0.5,"));
     }

@@ -7,6 +7,7 @@ use std::sync::Arc;
 use serde::Serialize;
 
 use super::scenario::{EgoStart, Mode, OpponentKind, OpponentStart, Scenario};
+use super::world::{spawn_offset, spawn_speed};
 use super::{Metrics, Setup, WeightSelector, World};
 use crate::rng::Rng;
 
@@ -72,14 +73,12 @@ pub fn scenario(setup: &Setup, spec: &CampaignSpec, mode: Mode, index: usize) ->
 /// lateral offset (±2 m, within the room) drawn from `rng`, respawn on, one lap.
 pub fn scenario_at(setup: &Setup, s: f64, kind: OpponentKind, mode: Mode, rng: &mut Rng) -> Scenario {
     let gap = rng.uniform(GAP_RANGE_M.0, GAP_RANGE_M.1);
-    let road = setup.opponent_reference.road(s + gap);
-    let clearance = setup.opponent_vehicle.clearance_m();
-    let (lo, hi) = (clearance - road.w_right, road.w_left - clearance);
-    let n = rng.uniform(OFFSET_RANGE_M.0, OFFSET_RANGE_M.1);
-    let n = if lo < hi { n.clamp(lo, hi) } else { 0.0 };
+    let v_opponent = spawn_speed(&setup.opponent_reference, s + gap);
+    let drawn = rng.uniform(OFFSET_RANGE_M.0, OFFSET_RANGE_M.1);
+    let n = spawn_offset(&setup.opponent_reference, &setup.opponent_vehicle, s + gap, v_opponent, drawn);
     // The ego starts no faster than the opponent: a start 20 m behind a car about to brake,
     // closing at 20 m/s, is a collision no planner can avoid, not a test of one.
-    let v = setup.ego_reference.road(s).v_ref.min(road.v_ref);
+    let v = spawn_speed(&setup.ego_reference, s).min(v_opponent);
     Scenario {
         track: setup.track_id.clone(),
         seed: rng.next_u64(),

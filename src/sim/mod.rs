@@ -32,5 +32,5 @@ pub use setup::{OPPONENT_ACCELERATION_SHARE, Setup};
 pub use shard::Shard;
 pub use world::{
     End, Event, EventKind, MAX_STEPS, MAX_SUB_STEP_S, OVERTAKE_AHEAD_M, RESPAWN_AHEAD_M, RESPAWN_GAP_RANGE_M,
-    RESPAWN_OFFSET_RANGE_M, World,
+    RESPAWN_OFFSET_RANGE_M, World, spawn_offset, spawn_speed, start_braking,
 };

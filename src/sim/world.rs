@@ -13,8 +13,9 @@ use super::scenario::{Mode, OpponentKind, OpponentStart, Scenario};
 use super::selector::WeightSelector;
 use super::setup::Setup;
 use super::trace::TraceRow;
-use crate::planner::{Detail, FrenetState, PLANNING_STEP_S, Prediction, WeightSet};
+use crate::planner::{Detail, FrenetState, PLANNING_STEP_S, Prediction, ReferenceLine, WeightSet};
 use crate::rng::Rng;
+use crate::vehicle::Vehicle;
 
 /// Longest interval between two contact checks, s.
 pub const MAX_SUB_STEP_S: f64 = 0.05;
@@ -27,7 +28,7 @@ pub const OVERTAKE_AHEAD_M: f64 = 15.0;
 pub const RESPAWN_AHEAD_M: f64 = 100.0;
 /// Where a respawned opponent appears ahead of the ego, m (drawn from the scenario's seed).
 pub const RESPAWN_GAP_RANGE_M: (f64, f64) = (30.0, 80.0);
-/// Its lateral offset from the raceline, m (drawn from the seed; clamped to the room).
+/// Its lateral offset from the raceline, m (drawn from the seed; clamped by [`spawn_offset`]).
 pub const RESPAWN_OFFSET_RANGE_M: (f64, f64) = (-1.5, 1.5);
 /// A scenario still running after this many steps ends (a car that stopped).
 pub const MAX_STEPS: usize = 4000;
@@ -458,12 +459,12 @@ impl World {
                     Role::Ego => OpponentKind::Raceline,
                 };
                 self.cars.remove(i);
-                let spec = OpponentStart {
-                    kind,
-                    gap_m: self.rng.uniform(RESPAWN_GAP_RANGE_M.0, RESPAWN_GAP_RANGE_M.1),
-                    n_m: self.rng.uniform(RESPAWN_OFFSET_RANGE_M.0, RESPAWN_OFFSET_RANGE_M.1),
-                    v_mps: None,
-                };
+                let gap_m = self.rng.uniform(RESPAWN_GAP_RANGE_M.0, RESPAWN_GAP_RANGE_M.1);
+                let drawn = self.rng.uniform(RESPAWN_OFFSET_RANGE_M.0, RESPAWN_OFFSET_RANGE_M.1);
+                let (reference, vehicle) = (&self.setup.opponent_reference, &self.setup.opponent_vehicle);
+                let s = ego_s + gap_m;
+                let n_m = spawn_offset(reference, vehicle, s, spawn_speed(reference, s), drawn);
+                let spec = OpponentStart { kind, gap_m, n_m, v_mps: None };
                 // A respawn starts within the room by construction (the offset is clamped there).
                 if self.add_opponent(&spec, "respawn").is_ok() {
                     let id = self.cars.last().map_or(0, |c| c.id);
@@ -623,9 +624,84 @@ fn start_state(
             reference.line().wrap(s)
         ));
     }
-    let v = v.unwrap_or(road.v_ref);
+    let default_speed = v.is_none();
+    let v = v.unwrap_or_else(|| spawn_speed(reference, s));
     if v > vehicle.v_max_mps {
         return Err(format!("{field}.v_mps is {v}, above the car's maximum {} m/s", vehicle.v_max_mps));
     }
-    Ok(FrenetState { s, s_dot: v.max(0.1), n, ..FrenetState::default() })
+    // A car starts doing what its speed asks for: at its default speed on the profile, it
+    // brakes as the profile does in a braking zone, and accelerates as it does unless a braking
+    // zone comes within the horizon; otherwise it brakes as hard as it must to meet the profile
+    // ahead (at most [`SPAWN_BRAKING_MPS2`], which a default speed never needs more than).
+    // Started at zero acceleration in a braking zone, or at full acceleration just before one,
+    // no quartic sheds the speed the profile sheds in the first second, and every candidate of
+    // the car's first plan fails the gg check.
+    let need = start_braking(reference, s, v);
+    let s_ddot = if default_speed && v == road.v_ref && (road.a_ref <= 0.0 || need == 0.0) {
+        road.a_ref
+    } else {
+        -need.min(SPAWN_BRAKING_MPS2)
+    };
+    Ok(FrenetState { s, s_dot: v.max(0.1), s_ddot, n, ..FrenetState::default() })
+}
+
+/// Deceleration a car starting at its default speed needs at most to meet its speed profile
+/// over its first plan's horizon, m/s²: about a third of a racing car's braking, so its first
+/// plan's quartics have room to brake and turn in at once.
+const SPAWN_BRAKING_MPS2: f64 = 5.0;
+/// How far ahead [`spawn_speed`] looks, s of travel (the planner's horizon).
+const SPAWN_SPEED_LOOK_S: f64 = 3.0;
+
+/// The default start speed at arc length `s` (m) on `reference`, m/s: its target speed there,
+/// or less just before a braking zone, so that braking at [`SPAWN_BRAKING_MPS2`] meets the
+/// profile everywhere over the next [`SPAWN_SPEED_LOOK_S`]. A car spawned at full target speed
+/// at the top of a braking zone must brake at the limit at once, which no candidate starting
+/// from rest acceleration does: its first plans all fail the gg check.
+pub fn spawn_speed(reference: &ReferenceLine, s: f64) -> f64 {
+    let v_here = reference.road(s).v_ref;
+    let reach = v_here * SPAWN_SPEED_LOOK_S;
+    let samples = (reach / SPAWN_ROOM_STEP_M).ceil() as usize + 1;
+    (0..samples).fold(v_here, |v, q| {
+        let d = reach * q as f64 / (samples - 1).max(1) as f64;
+        let v_there = reference.road(s + d).v_ref;
+        v.min(libm::sqrt(v_there * v_there + 2.0 * SPAWN_BRAKING_MPS2 * d))
+    })
+}
+
+/// The deceleration (m/s², ≥ 0) a car at arc length `s` (m) and speed `v` (m/s) on `reference`
+/// needs to meet the target speed everywhere over the next [`SPAWN_SPEED_LOOK_S`] of travel.
+pub fn start_braking(reference: &ReferenceLine, s: f64, v: f64) -> f64 {
+    let reach = v.max(0.0) * SPAWN_SPEED_LOOK_S;
+    let samples = (reach / SPAWN_ROOM_STEP_M).ceil() as usize + 1;
+    (1..samples).fold(0.0, |need: f64, q| {
+        let d = reach * q as f64 / (samples - 1) as f64;
+        let there = reference.road(s + d).v_ref;
+        need.max((v * v - there * there) / (2.0 * d))
+    })
+}
+
+/// How far ahead a spawn offset must stay inside the planner's band, s of travel: the first
+/// plan's candidates cannot move sideways much sooner than that.
+const SPAWN_ROOM_LOOK_S: f64 = 1.0;
+/// Extra distance from the planner's band kept by a spawn offset, m (also covers the road's
+/// narrowing between two of [`spawn_offset`]'s samples).
+const SPAWN_ROOM_MARGIN_M: f64 = 0.05;
+/// Largest spacing of [`spawn_offset`]'s road samples, m.
+const SPAWN_ROOM_STEP_M: f64 = 2.0;
+
+/// `n` (m) clamped to where a car of `vehicle` at arc length `s` (m) and speed `v` (m/s) has
+/// room for its planner's track limits over its next [`SPAWN_ROOM_LOOK_S`]: the narrowest room
+/// on either side, less the car's clearance and a small margin. 0 (the reference line) where
+/// there is no such room.
+pub fn spawn_offset(reference: &ReferenceLine, vehicle: &Vehicle, s: f64, v: f64, n: f64) -> f64 {
+    let reach = vehicle.clearance_m() + SPAWN_ROOM_MARGIN_M;
+    let span = v.max(0.0) * SPAWN_ROOM_LOOK_S;
+    let samples = (span / SPAWN_ROOM_STEP_M).ceil() as usize + 1;
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    for q in 0..samples {
+        let road = reference.road(s + span * q as f64 / (samples - 1).max(1) as f64);
+        lo = lo.max(reach - road.w_right);
+        hi = hi.min(road.w_left - reach);
+    }
+    if lo < hi { n.clamp(lo, hi) } else { 0.0 }
 }
