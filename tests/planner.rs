@@ -399,9 +399,10 @@ fn the_pinch_room_is_the_narrowest_room_beside_a_car_over_its_look_ahead() {
     }
 }
 
-/// With the pinch on, a car beside the opponent where the road ahead of it narrows on that side
-/// is charged as if nearer to it: no candidate's proximity term falls, some on that side rise
-/// more than twofold, and the raceline, velocity and acceleration terms keep their bits.
+/// With the pinch on (against it off), a car beside the opponent where the road ahead of it
+/// narrows on that side is charged as if nearer to it: no candidate's proximity term falls,
+/// some on that side rise more than threefold, and the raceline, velocity and acceleration
+/// terms keep their bits.
 #[wasm_bindgen_test(unsupported = test)]
 fn the_pinch_raises_the_proximity_term_beside_a_car_where_the_road_narrows() {
     let (_, vehicle, reference) = oval();
@@ -423,7 +424,8 @@ fn the_pinch_raises_the_proximity_term_beside_a_car_where_the_road_narrows() {
             }
         })
         .expect("the oval has a straight whose raceline runs out to an edge");
-    let config = PlannerConfig::default();
+    let mut config = PlannerConfig::default();
+    config.costs.proximity_pinch_s = 0.0;
     let ego = FrenetState { s: s_opp - 8.0, s_dot: 46.0, n: 4.0 * side, ..FrenetState::default() };
     let opp = FrenetState { s: s_opp, s_dot: 45.0, ..FrenetState::default() };
     let prediction = Prediction::constant_speed(&opp, &config.times(), 4.9, 1.93);
@@ -447,10 +449,10 @@ fn the_pinch_raises_the_proximity_term_beside_a_car_where_the_road_narrows() {
             most = most.max(tb.proximity / ta.proximity);
         }
     }
-    // 4 m beside at k_n = 0.05 the Gaussian's lateral factor is exp(−0.05·4²) = 0.45; capped
-    // to under 1 m it is above exp(−0.05) = 0.95, so a candidate that stays beside rises more
-    // than 2× (2.21 when written).
-    assert!(most > 2.0, "largest rise of the proximity term: {most}");
+    // 4 m beside at k_n = 0.1 the Gaussian's lateral factor is exp(−0.1·4²) = 0.20; capped
+    // to under 1 m it is above exp(−0.1) = 0.90, so a candidate that stays beside rises more
+    // than 3× (4.90 when written).
+    assert!(most > 3.0, "largest rise of the proximity term: {most}");
 }
 
 /// A raceline scale multiplies the raceline term of every candidate and leaves the others.

@@ -7,14 +7,17 @@
 //!
 //! Cost terms (unweighted; the weight set multiplies them):
 //! - c_rl = n²·t/T: squared offset from the raceline, ramped in so the start (fixed by the
-//!   previous plan) is not charged (times [`CostScales::raceline_scale`], 1 by default);
+//!   previous plan) is not charged, times [`CostScales::raceline_scale`] = 0.111 (a pull weak
+//!   enough that NR leaves the line to pass; 1 before session 12);
 //! - c_v = (v − v_ref)², over-speed counted 4× (2× on the difference);
 //! - c_a = (u/u_max)⁸ of tyre utilisation u: negligible at moderate use, steep near the limit
 //!   (the hard check still rejects u > 1);
 //! - c_pr = Σ_opp exp(−k_s·Δs² − k_n·Δn²)·exp(−k_f(t/T)²), Δs wrapped at the lap, with
-//!   k_s = 0.012 1/m², k_n = 0.05 1/m² (σ ≈ 6.5 m along, 3.2 m across: a car alongside counts)
-//!   and k_f = 4; optionally |Δn| capped by the room beside the opponent ahead of it
-//!   ([`CostScales::proximity_pinch_s`], off by default);
+//!   k_s = 0.012 1/m², k_n = 0.1 1/m² (σ ≈ 6.5 m along, 2.2 m across) and k_f = 4, with |Δn|
+//!   capped by the room the road leaves beside the opponent over its next 2.5 s
+//!   ([`CostScales::proximity_pinch_s`]): a car alongside on an open straight hardly counts,
+//!   one alongside where the road narrows ahead counts as if in line (session 12's defaults;
+//!   before, k_n = 0.05 and no pinch);
 //! - c_c = Σ_opp 10·(|Δv| + 1 m/s)/max(t, 0.1 s)² at points where the footprints overlap in the
 //!   Frenet frame (|Δs| < (L₁+L₂)/2 + margin, |Δn| < (W₁+W₂)/2 + margin): soon and fast is worst.
 //!   The factor 10 makes an overlap 0.1 s ahead cost AG (w_c = 1) about as much as a few m/s
@@ -47,13 +50,13 @@ pub struct CostScales {
     /// table in the README was measured with; see the README's simulator calibration for what
     /// 15 m/s does.
     pub proximity_headway_mps: f64,
-    /// Factor on the raceline term c_rl (1: the term as the module docs define it).
+    /// Factor on the raceline term c_rl (1: n²·t/T as it is; the default is 0.111).
     pub raceline_scale: f64,
     /// Look-ahead τ_p of the proximity term's pinch, s. When positive, the lateral distance the
     /// proximity Gaussian sees beside an opponent is capped by the room the road leaves beside
     /// it on that side anywhere over its next τ_p seconds of travel (its offset held): a car
-    /// beside another where the road narrows ahead counts as if in line with it. 0 (the
-    /// default) turns the cap off. See [`pinch_room`] and the README's simulator calibration.
+    /// beside another where the road narrows ahead counts as if in line with it. The default
+    /// is 2.5 s; 0 turns the cap off. See [`pinch_room`] and the README's simulator calibration.
     pub proximity_pinch_s: f64,
     /// Factor r on the gap to an opponent *behind*: its Δs enters the proximity Gaussian as
     /// r·Δs. Above 1 a follower weighs less than a car as far ahead, so a planner does not brake
@@ -82,14 +85,14 @@ impl Default for CostScales {
     fn default() -> CostScales {
         CostScales {
             proximity_ks: 0.012,
-            proximity_kn: 0.05,
+            proximity_kn: 0.1,
             collision_margin_m: 0.5,
             overspeed_factor: 4.0,
             proximity_fade: 4.0,
             collision_scale: 10.0,
             proximity_headway_mps: f64::INFINITY,
-            raceline_scale: 1.0,
-            proximity_pinch_s: 0.0,
+            raceline_scale: 0.111,
+            proximity_pinch_s: 2.5,
             proximity_rear_factor: 1.0,
         }
     }

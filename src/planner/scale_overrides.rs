@@ -120,17 +120,17 @@ mod tests {
     #[wasm_bindgen_test(unsupported = test)]
     fn overrides_replace_only_the_named_scalings() {
         let base = CostScales::default();
-        let changed = base.with_overrides("k_n=0.2, raceline=0.111,pinch=1.5,headway=inf,rear=3").unwrap();
+        let changed = base.with_overrides("k_n=0.2, raceline=0.5,pinch=1.5,headway=inf,rear=3").unwrap();
         assert_eq!(changed.proximity_kn, 0.2);
-        assert_eq!(changed.raceline_scale, 0.111);
+        assert_eq!(changed.raceline_scale, 0.5);
         assert_eq!(changed.proximity_pinch_s, 1.5);
         assert_eq!(changed.proximity_headway_mps, f64::INFINITY);
         assert_eq!(changed.proximity_rear_factor, 3.0);
         assert_eq!(
             CostScales {
-                proximity_kn: 0.05,
-                raceline_scale: 1.0,
-                proximity_pinch_s: 0.0,
+                proximity_kn: 0.1,
+                raceline_scale: 0.111,
+                proximity_pinch_s: 2.5,
                 proximity_rear_factor: 1.0,
                 ..changed
             },
@@ -143,7 +143,7 @@ mod tests {
         let scales =
             CostScales::default().with_overrides("k_s=0.03,margin=1.25,headway=15,pinch=2,rear=inf").unwrap();
         assert_eq!(CostScales::default().with_overrides(&scales.to_text()).unwrap(), scales);
-        assert!(CostScales::default().to_text().starts_with("k_s=0.012,k_n=0.05,margin=0.5,"));
+        assert!(CostScales::default().to_text().starts_with("k_s=0.012,k_n=0.1,margin=0.5,"));
     }
 
     #[wasm_bindgen_test(unsupported = test)]
