@@ -59,9 +59,9 @@ pub struct Row {
 }
 
 /// The `index`-th scenario of a campaign of `count` on `setup`'s track: the ego on the raceline
-/// at s = index·L/count at its target speed or the opponent's, whichever is lower; one opponent
-/// ahead at a gap and offset drawn from stream `index` of `seed`, at its own target speed;
-/// respawn on; one lap.
+/// at s = index·L/count at its start speed or the opponent's, whichever is lower; one opponent
+/// ahead at a gap and offset drawn from stream `index` of `seed`, at its default start speed
+/// ([`spawn_speed`]); respawn on; one lap.
 pub fn scenario(setup: &Setup, spec: &CampaignSpec, mode: Mode, index: usize) -> Scenario {
     let length = setup.ego_reference.length();
     let mut rng = Rng::stream(spec.seed, index as u64);
@@ -70,7 +70,7 @@ pub fn scenario(setup: &Setup, spec: &CampaignSpec, mode: Mode, index: usize) ->
 }
 
 /// A scenario with the ego at `s` (m) and one opponent of `kind` ahead, its gap (20–80 m) and
-/// lateral offset (±2 m, within the room) drawn from `rng`, respawn on, one lap.
+/// lateral offset (±2 m, clamped by [`spawn_offset`]) drawn from `rng`, respawn on, one lap.
 pub fn scenario_at(setup: &Setup, s: f64, kind: OpponentKind, mode: Mode, rng: &mut Rng) -> Scenario {
     let gap = rng.uniform(GAP_RANGE_M.0, GAP_RANGE_M.1);
     let v_opponent = spawn_speed(&setup.opponent_reference, s + gap);
