@@ -62,7 +62,7 @@ fn a_spawn_offset_keeps_the_planners_band_for_a_second() {
     for s in stations(&setup) {
         let v = spawn_speed(reference, s);
         for drawn in [-2.0, -1.0, 0.0, 1.0, 2.0] {
-            let n = spawn_offset(reference, vehicle, s, v, drawn);
+            let n = spawn_offset(reference, vehicle, s, drawn);
             if n != drawn {
                 clamped += 1;
             }
@@ -89,11 +89,10 @@ fn a_car_started_at_its_default_speed_plans_its_first_step_without_a_fallback() 
     let mut braking = 0;
     for s in stations(&setup) {
         let gap = 40.0;
-        let v = spawn_speed(reference, s + gap);
         if reference.road(s + gap).a_ref < -5.0 {
             braking += 1;
         }
-        let n = spawn_offset(reference, vehicle, s + gap, v, 0.0);
+        let n = spawn_offset(reference, vehicle, s + gap, 0.0);
         let scenario = Scenario {
             track: "yas_marina".to_owned(),
             seed: 3,

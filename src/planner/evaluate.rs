@@ -73,7 +73,8 @@ impl CostScales {
     pub fn proximity_gap(&self, ds: f64, s_dot: f64) -> f64 {
         if ds > 0.0 && s_dot > self.proximity_headway_mps {
             ds * self.proximity_headway_mps / s_dot
-        } else if ds < 0.0 && self.proximity_rear_factor != 1.0 {
+        } else if ds < 0.0 {
+            // A factor of 1 leaves ds's bits as they are.
             ds * self.proximity_rear_factor
         } else {
             ds

@@ -513,8 +513,7 @@ fn trapezoid_weight(k: usize, times: &[f64]) -> f64 {
 }
 
 /// c_rl at lateral offset `n` (m) and time `t` (s), ramped in over `horizon` (s), times `w`:
-/// the point's trapezoid weight (s) times the raceline scale, which at its default of 1 leaves
-/// the weight's bits as they are. m²·s.
+/// the point's trapezoid weight (s) times the raceline scale. m²·s.
 #[inline(always)]
 fn raceline_cost(w: f64, n: f64, t: f64, horizon: f64) -> f64 {
     w * n * n * t / horizon

@@ -73,12 +73,11 @@ pub fn scenario(setup: &Setup, spec: &CampaignSpec, mode: Mode, index: usize) ->
 /// lateral offset (±2 m, clamped by [`spawn_offset`]) drawn from `rng`, respawn on, one lap.
 pub fn scenario_at(setup: &Setup, s: f64, kind: OpponentKind, mode: Mode, rng: &mut Rng) -> Scenario {
     let gap = rng.uniform(GAP_RANGE_M.0, GAP_RANGE_M.1);
-    let v_opponent = spawn_speed(&setup.opponent_reference, s + gap);
     let drawn = rng.uniform(OFFSET_RANGE_M.0, OFFSET_RANGE_M.1);
-    let n = spawn_offset(&setup.opponent_reference, &setup.opponent_vehicle, s + gap, v_opponent, drawn);
+    let n = spawn_offset(&setup.opponent_reference, &setup.opponent_vehicle, s + gap, drawn);
     // The ego starts no faster than the opponent: a start 20 m behind a car about to brake,
     // closing at 20 m/s, is a collision no planner can avoid, not a test of one.
-    let v = spawn_speed(&setup.ego_reference, s).min(v_opponent);
+    let v = spawn_speed(&setup.ego_reference, s).min(spawn_speed(&setup.opponent_reference, s + gap));
     Scenario {
         track: setup.track_id.clone(),
         seed: rng.next_u64(),

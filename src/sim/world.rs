@@ -462,8 +462,7 @@ impl World {
                 let gap_m = self.rng.uniform(RESPAWN_GAP_RANGE_M.0, RESPAWN_GAP_RANGE_M.1);
                 let drawn = self.rng.uniform(RESPAWN_OFFSET_RANGE_M.0, RESPAWN_OFFSET_RANGE_M.1);
                 let (reference, vehicle) = (&self.setup.opponent_reference, &self.setup.opponent_vehicle);
-                let s = ego_s + gap_m;
-                let n_m = spawn_offset(reference, vehicle, s, spawn_speed(reference, s), drawn);
+                let n_m = spawn_offset(reference, vehicle, ego_s + gap_m, drawn);
                 let spec = OpponentStart { kind, gap_m, n_m, v_mps: None };
                 // A respawn starts within the room by construction (the offset is clamped there).
                 if self.add_opponent(&spec, "respawn").is_ok() {
@@ -659,10 +658,7 @@ const SPAWN_SPEED_LOOK_S: f64 = 3.0;
 /// from rest acceleration does: its first plans all fail the gg check.
 pub fn spawn_speed(reference: &ReferenceLine, s: f64) -> f64 {
     let v_here = reference.road(s).v_ref;
-    let reach = v_here * SPAWN_SPEED_LOOK_S;
-    let samples = (reach / SPAWN_ROOM_STEP_M).ceil() as usize + 1;
-    (0..samples).fold(v_here, |v, q| {
-        let d = reach * q as f64 / (samples - 1).max(1) as f64;
+    distances_ahead(v_here * SPAWN_SPEED_LOOK_S).fold(v_here, |v, d| {
         let v_there = reference.road(s + d).v_ref;
         v.min(libm::sqrt(v_there * v_there + 2.0 * SPAWN_BRAKING_MPS2 * d))
     })
@@ -671,13 +667,17 @@ pub fn spawn_speed(reference: &ReferenceLine, s: f64) -> f64 {
 /// The deceleration (m/s², ≥ 0) a car at arc length `s` (m) and speed `v` (m/s) on `reference`
 /// needs to meet the target speed everywhere over the next [`SPAWN_SPEED_LOOK_S`] of travel.
 pub fn start_braking(reference: &ReferenceLine, s: f64, v: f64) -> f64 {
-    let reach = v.max(0.0) * SPAWN_SPEED_LOOK_S;
-    let samples = (reach / SPAWN_ROOM_STEP_M).ceil() as usize + 1;
-    (1..samples).fold(0.0, |need: f64, q| {
-        let d = reach * q as f64 / (samples - 1) as f64;
+    distances_ahead(v.max(0.0) * SPAWN_SPEED_LOOK_S).skip(1).fold(0.0, |need: f64, d| {
         let there = reference.road(s + d).v_ref;
         need.max((v * v - there * there) / (2.0 * d))
     })
+}
+
+/// Distances from 0 to `span` (m, both included), evenly spaced at most [`SPAWN_SAMPLE_STEP_M`]
+/// apart: where the start-state rules read the road ahead.
+fn distances_ahead(span: f64) -> impl Iterator<Item = f64> {
+    let samples = (span / SPAWN_SAMPLE_STEP_M).ceil() as usize + 1;
+    (0..samples).map(move |q| span * q as f64 / (samples - 1).max(1) as f64)
 }
 
 /// How far ahead a spawn offset must stay inside the planner's band, s of travel: the first
@@ -686,20 +686,19 @@ const SPAWN_ROOM_LOOK_S: f64 = 1.0;
 /// Extra distance from the planner's band kept by a spawn offset, m (also covers the road's
 /// narrowing between two of [`spawn_offset`]'s samples).
 const SPAWN_ROOM_MARGIN_M: f64 = 0.05;
-/// Largest spacing of [`spawn_offset`]'s road samples, m.
-const SPAWN_ROOM_STEP_M: f64 = 2.0;
+/// Largest spacing of the road samples of the start-state rules, m.
+const SPAWN_SAMPLE_STEP_M: f64 = 2.0;
 
-/// `n` (m) clamped to where a car of `vehicle` at arc length `s` (m) and speed `v` (m/s) has
-/// room for its planner's track limits over its next [`SPAWN_ROOM_LOOK_S`]: the narrowest room
-/// on either side, less the car's clearance and a small margin. 0 (the reference line) where
-/// there is no such room.
-pub fn spawn_offset(reference: &ReferenceLine, vehicle: &Vehicle, s: f64, v: f64, n: f64) -> f64 {
+/// `n` (m) clamped to where a car of `vehicle` starting at arc length `s` (m) at its default
+/// speed ([`spawn_speed`]) has room for its planner's track limits over its next
+/// [`SPAWN_ROOM_LOOK_S`]: the narrowest room on either side, less the car's clearance and a
+/// small margin. 0 (the reference line) where there is no such room.
+pub fn spawn_offset(reference: &ReferenceLine, vehicle: &Vehicle, s: f64, n: f64) -> f64 {
     let reach = vehicle.clearance_m() + SPAWN_ROOM_MARGIN_M;
-    let span = v.max(0.0) * SPAWN_ROOM_LOOK_S;
-    let samples = (span / SPAWN_ROOM_STEP_M).ceil() as usize + 1;
+    let span = spawn_speed(reference, s).max(0.0) * SPAWN_ROOM_LOOK_S;
     let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-    for q in 0..samples {
-        let road = reference.road(s + span * q as f64 / (samples - 1).max(1) as f64);
+    for d in distances_ahead(span) {
+        let road = reference.road(s + d);
         lo = lo.max(reach - road.w_right);
         hi = hi.min(road.w_left - reach);
     }
