@@ -4,7 +4,7 @@
 #[cfg(not(target_arch = "wasm32"))]
 mod bench {
     use criterion::Criterion;
-    use overtake::planner::{self, PlannerConfig, ReferenceLine, WeightSet, fixture};
+    use overtake::planner::{self, Detail, PlannerConfig, ReferenceLine, WeightSet, fixture};
     use overtake::track::Track;
     use overtake::vehicle::Vehicle;
 
@@ -17,7 +17,27 @@ mod bench {
             let config = PlannerConfig { relative, pace: false, ..PlannerConfig::default() };
             let (ego, prediction) = fixture::one_opponent_ahead(&reference, &vehicle, &config);
             let name = format!("planner cycle, {} candidates x 30 points, 1 opponent", config.candidates());
+            let request = planner::PlanRequest {
+                reference: &reference,
+                vehicle: &vehicle,
+                config: &config,
+                start: &ego,
+                opponents: std::slice::from_ref(&prediction),
+                weights: &WeightSet::NR,
+                continuation: None,
+            };
+            // Each cycle writes into the last one's buffers, as the simulator's cars plan.
+            let mut spent = planner::Candidates::default();
             c.bench_function(&name, |b| {
+                b.iter(|| {
+                    let plan = planner::plan_reusing(&request, Detail::Full, std::mem::take(&mut spent));
+                    let chosen = plan.chosen;
+                    spent = plan.candidates;
+                    chosen
+                })
+            });
+            // The same with buffers allocated afresh every cycle.
+            c.bench_function(&format!("{name}, fresh buffers"), |b| {
                 b.iter(|| {
                     planner::plan(
                         &reference,
@@ -32,17 +52,13 @@ mod bench {
             });
             // The same cycle working out only what the choice needs (no previous plan here, so
             // the bound starts infinite and tightens group by group).
-            let request = planner::PlanRequest {
-                reference: &reference,
-                vehicle: &vehicle,
-                config: &config,
-                start: &ego,
-                opponents: std::slice::from_ref(&prediction),
-                weights: &WeightSet::NR,
-                continuation: None,
-            };
             c.bench_function(&format!("{name}, choice only"), |b| {
-                b.iter(|| planner::plan_detailed(&request, planner::Detail::Choice).chosen)
+                b.iter(|| {
+                    let plan = planner::plan_reusing(&request, Detail::Choice, std::mem::take(&mut spent));
+                    let chosen = plan.chosen;
+                    spent = plan.candidates;
+                    chosen
+                })
             });
         }
         // Baseline measured in the same run: evaluating the reference line at 1200 stations,

@@ -165,3 +165,46 @@ fn a_world_runs_the_same_with_the_fan_shown_or_not() {
         assert!(skipped_steps > steps / 2, "{mode:?}: pruned in {skipped_steps} of {steps} steps");
     }
 }
+
+/// A plan written into an earlier plan's buffers (`plan_reusing`, as the simulator's cars plan)
+/// is the plan made afresh, to the bit, whether the earlier one was larger or smaller, fully
+/// worked out or pruned.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_plan_in_reused_buffers_is_the_fresh_plan_to_the_bit() {
+    let (vehicle, reference) = yas();
+    let wide = PlannerConfig { relative: true, ..PlannerConfig::default() };
+    let narrow = PlannerConfig::default();
+    let mut rng = Rng::new(5);
+    let mut spent = planner::Candidates::default();
+    for case in 0..12 {
+        // Alternate grids and details, so the buffers shrink and grow and hold NaN and numbers.
+        let config = if case % 2 == 0 { &wide } else { &narrow };
+        let detail = if case % 3 == 0 { Detail::Choice } else { Detail::Full };
+        let (start, opponents) = situation(&mut rng, &reference, &vehicle, config);
+        let request = PlanRequest {
+            reference: &reference,
+            vehicle: &vehicle,
+            config,
+            start: &start,
+            opponents: &opponents,
+            weights: &WeightSet::AG,
+            continuation: None,
+        };
+        let fresh = planner::plan_detailed(&request, detail);
+        let reused = planner::plan_reusing(&request, detail, std::mem::take(&mut spent));
+        let (f, r) = (&fresh.candidates, &reused.candidates);
+        assert_eq!((reused.chosen, reused.fallback), (fresh.chosen, fresh.fallback), "case {case}");
+        assert_eq!((r.count, r.points), (f.count, f.points), "case {case}");
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&r.x), bits(&f.x), "case {case}");
+        assert_eq!(bits(&r.y), bits(&f.y), "case {case}");
+        assert_eq!(bits(&r.total), bits(&f.total), "case {case}");
+        assert_eq!((&r.failure, &r.skipped, &r.lat, &r.lon), (&f.failure, &f.skipped, &f.lat, &f.lon));
+        let terms = |c: &planner::Candidates| {
+            c.terms.iter().map(|t| t.as_array().map(f64::to_bits)).collect::<Vec<_>>()
+        };
+        assert_eq!(terms(r), terms(f), "case {case}");
+        spent = reused.candidates;
+    }
+    assert!(spent.x.capacity() >= 1200 * 30, "the buffers kept the largest plan's room");
+}

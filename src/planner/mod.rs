@@ -230,6 +230,25 @@ impl Candidates {
         self.failure[c].is_none() && !self.is_skipped(c)
     }
 
+    /// The same buffers, emptied, for `count` candidates of `points` points each.
+    fn emptied(mut self, points: usize, count: usize) -> Candidates {
+        fn sized<T>(v: &mut Vec<T>, len: usize) {
+            v.clear();
+            v.reserve(len);
+        }
+        self.count = 0;
+        self.points = points;
+        sized(&mut self.x, count * points);
+        sized(&mut self.y, count * points);
+        sized(&mut self.failure, count);
+        sized(&mut self.terms, count);
+        sized(&mut self.total, count);
+        sized(&mut self.skipped, count);
+        sized(&mut self.lon, count);
+        sized(&mut self.lat, count);
+        self
+    }
+
     /// Sets the total of every candidate from `first` on (Σ wᵢ·Cᵢ if open, else infinite) and
     /// returns the cheapest of them (infinite if none is open).
     fn weigh_from(&mut self, first: usize, weights: &WeightSet) -> f64 {
@@ -371,23 +390,20 @@ pub struct PlanRequest<'a> {
 
 /// Plans as [`plan_continuing`], working out each candidate as far as `detail` asks.
 pub fn plan_detailed(request: &PlanRequest, detail: Detail) -> Plan {
+    plan_reusing(request, detail, Candidates::default())
+}
+
+/// Plans as [`plan_detailed`], writing the candidates into the buffers of `spent` (an earlier
+/// plan's candidates, no longer needed; their contents are discarded). A 1200-candidate plan
+/// holds about 0.6 MB of points: allocated afresh every cycle, the allocator hands those pages
+/// back to the system and faults them in again, which took a quarter of a native cycle.
+pub fn plan_reusing(request: &PlanRequest, detail: Detail, spent: Candidates) -> Plan {
     let PlanRequest { reference, vehicle, config, start, opponents, weights, continuation } = *request;
     let times = config.times();
     let ends = sampling::end_states(reference, vehicle, config, start, continuation);
     // Every vector is sized once, so no group reallocates (and copies) one.
     let count: usize = ends.iter().map(|g| g.lat.len()).sum();
-    let mut candidates = Candidates {
-        points: times.len(),
-        x: Vec::with_capacity(count * times.len()),
-        y: Vec::with_capacity(count * times.len()),
-        failure: Vec::with_capacity(count),
-        terms: Vec::with_capacity(count),
-        total: Vec::with_capacity(count),
-        lon: Vec::with_capacity(count),
-        lat: Vec::with_capacity(count),
-        skipped: Vec::with_capacity(count),
-        ..Candidates::default()
-    };
+    let mut candidates = spent.emptied(times.len(), count);
     let scales = config.costs;
     let mut workspace = group::Workspace::new(vehicle);
     let inputs = group::PlanInputs { reference, vehicle, times: &times, opponents, scales: &scales };

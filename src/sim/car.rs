@@ -151,7 +151,9 @@ impl Car {
             weights: &self.weights,
             continuation: self.continuation.as_ref(),
         };
-        self.plan = Some(planner::plan_detailed(&request, detail));
+        // The last plan is replaced: its buffers take the new one's points.
+        let spent = self.plan.take().map(|plan| plan.candidates).unwrap_or_default();
+        self.plan = Some(planner::plan_reusing(&request, detail, spent));
     }
 
     /// Moves `dt` s along its plan.

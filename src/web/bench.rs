@@ -15,6 +15,8 @@ pub struct PlannerBench {
     config: PlannerConfig,
     ego: FrenetState,
     prediction: Prediction,
+    /// The last cycle's candidate buffers, which the next cycle reuses (as the simulator does).
+    spent: planner::Candidates,
 }
 
 #[wasm_bindgen]
@@ -36,20 +38,32 @@ impl PlannerBench {
         };
         config.validate().map_err(|e| JsError::new(&e))?;
         let (ego, prediction) = fixture::one_opponent_ahead(&reference, &vehicle, &config);
-        Ok(PlannerBench { reference, vehicle, config, ego, prediction })
+        Ok(PlannerBench {
+            reference,
+            vehicle,
+            config,
+            ego,
+            prediction,
+            spent: planner::Candidates::default(),
+        })
     }
 
     /// Plans once; returns the number of feasible candidates (so the work cannot be skipped).
-    pub fn cycle(&self) -> usize {
-        let plan = planner::plan(
-            &self.reference,
-            &self.vehicle,
-            &self.config,
-            &self.ego,
-            std::slice::from_ref(&self.prediction),
-            &WeightSet::NR,
-        );
-        plan.feasible()
+    pub fn cycle(&mut self) -> usize {
+        let request = planner::PlanRequest {
+            reference: &self.reference,
+            vehicle: &self.vehicle,
+            config: &self.config,
+            start: &self.ego,
+            opponents: std::slice::from_ref(&self.prediction),
+            weights: &WeightSet::NR,
+            continuation: None,
+        };
+        let spent = std::mem::take(&mut self.spent);
+        let plan = planner::plan_reusing(&request, planner::Detail::Full, spent);
+        let feasible = plan.feasible();
+        self.spent = plan.candidates;
+        feasible
     }
 
     /// Candidates per cycle.

@@ -1,6 +1,8 @@
-//! `overtake bench planner [--grid LxS] [--relative] [--pace] [--choice] [--track FILE] [--runs N]
-//! [--json]`: times one full planning cycle (ego on the raceline, one slower opponent 30 m ahead),
-//! repeated; `--choice` times the cycle as the simulator runs it ([`Detail::Choice`]).
+//! `overtake bench planner [--grid LxS] [--relative] [--pace] [--choice] [--fresh] [--track FILE]
+//! [--runs N] [--json]`: times one full planning cycle (ego on the raceline, one slower opponent 30 m ahead),
+//! repeated; `--choice` times the cycle as the simulator runs it ([`Detail::Choice`]). Each cycle
+//! reuses the last one's candidate buffers, as the simulator's cars do; `--fresh` allocates them
+//! anew every cycle instead.
 
 use std::time::Instant;
 
@@ -13,7 +15,7 @@ use crate::failure::Failure;
 use crate::inputs;
 
 const SPEC: Spec =
-    Spec { options: &["grid", "track", "runs"], flags: &["relative", "pace", "choice", "json"] };
+    Spec { options: &["grid", "track", "runs"], flags: &["relative", "pace", "choice", "fresh", "json"] };
 
 /// Runs `overtake bench <what>` with the arguments after `bench`.
 pub fn main(argv: &[String]) -> Result<(), Failure> {
@@ -48,7 +50,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         None => default_track()?,
     };
     let detail = if parsed.flag("choice") { Detail::Choice } else { Detail::Full };
-    let (micros, feasible) = time_cycles(&track, &config, detail, runs)?;
+    let buffers = if parsed.flag("fresh") { Buffers::Fresh } else { Buffers::Reused };
+    let (micros, feasible) = time_cycles(&track, &config, detail, buffers, runs)?;
     let median = micros[runs / 2];
     let candidates = config.candidates();
     if parsed.flag("json") {
@@ -60,6 +63,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "per_candidate_ns": median * 1e3 / candidates as f64,
             "feasible": feasible,
             "detail": if detail == Detail::Choice { "choice" } else { "full" },
+            "buffers": if buffers == Buffers::Fresh { "fresh" } else { "reused" },
             "runs": runs,
             "track": track.name(),
         });
@@ -75,13 +79,23 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Where a timed cycle puts its candidates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Buffers {
+    /// Into the previous cycle's buffers (as the simulator's cars plan).
+    Reused,
+    /// Into buffers allocated for the cycle.
+    Fresh,
+}
+
 /// Times `runs` planning cycles of `config` on `track` (ego on the raceline, one slower opponent
-/// ahead) worked out to `detail`: the cycle times in µs, sorted, and the feasible candidates of
-/// the last cycle (with [`Detail::Choice`]: of those evaluated to their end).
+/// ahead) worked out to `detail`, with `buffers`: the cycle times in µs, sorted, and the feasible
+/// candidates of the last cycle (with [`Detail::Choice`]: of those evaluated to their end).
 pub fn time_cycles(
     track: &Track,
     config: &PlannerConfig,
     detail: Detail,
+    buffers: Buffers,
     runs: usize,
 ) -> Result<(Vec<f64>, usize), Failure> {
     let vehicle = Vehicle::ego_preset();
@@ -98,11 +112,19 @@ pub fn time_cycles(
         weights: &WeightSet::NR,
         continuation: None,
     };
+    let mut spent = planner::Candidates::default();
     for _ in 0..runs.max(1) {
+        let reuse = match buffers {
+            Buffers::Reused => std::mem::take(&mut spent),
+            Buffers::Fresh => planner::Candidates::default(),
+        };
         let started = Instant::now();
-        let plan = planner::plan_detailed(&request, detail);
+        let plan = planner::plan_reusing(&request, detail, reuse);
         micros.push(started.elapsed().as_secs_f64() * 1e6);
         feasible = plan.feasible();
+        if buffers == Buffers::Reused {
+            spent = plan.candidates;
+        }
     }
     micros.sort_by(f64::total_cmp);
     Ok((micros, feasible))

@@ -125,7 +125,7 @@ pub fn measure(runs: usize, wasm_file: Option<&str>) -> Result<Runtime, Failure>
     let wasm = wasm_timings(wasm_file, runs)?;
     let mut planner = Vec::new();
     for (grid, config) in grids() {
-        let (micros, _) = bench::time_cycles(&track, &config, Detail::Full, runs)?;
+        let (micros, _) = bench::time_cycles(&track, &config, Detail::Full, bench::Buffers::Reused, runs)?;
         let candidates = config.candidates();
         let wasm_us = wasm
             .as_ref()
