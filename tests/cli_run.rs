@@ -28,7 +28,7 @@ fn run_prints_the_contract_fields_and_the_links_digest() {
         assert!(!out[field].is_null() || field == "lap_time_s", "{field} missing: {out}");
     }
     assert_eq!(out["link"], OVAL_LINK);
-    assert_eq!(out["digest"], "95c05ddfaa0bb4ac");
+    assert_eq!(out["digest"], "1892c2c94d598d88");
     assert_eq!(
         out["overtakes"].as_u64().unwrap() as usize,
         out["overtake_times_s"].as_array().unwrap().len()

@@ -471,7 +471,8 @@ fn the_raceline_scale_multiplies_the_raceline_term() {
         let (a, b) = (one.candidates.terms[c], ninth.candidates.terms[c]);
         assert_eq!(a.velocity.to_bits(), b.velocity.to_bits(), "candidate {c}");
         if one.candidates.failure[c].is_none() {
-            assert!((b.raceline - a.raceline / 9.0).abs() <= 1e-12 * a.raceline.max(1.0), "candidate {c}");
+            // The terms are f32 sums: equal to 1e-6 relative (a few ulp of f32 over 30 points).
+            assert!((b.raceline - a.raceline / 9.0).abs() <= 1e-6 * a.raceline.max(1.0), "candidate {c}");
             compared += usize::from(a.raceline > 1.0);
         }
     }

@@ -166,7 +166,7 @@ fn campaign_rows_summarise_the_scenarios() {
 
 /// The digest of the paper's scenario on the oval over 600 m (reactive opponent 60 m ahead, NR):
 /// pinned so a native run, a Node run and the page must all reproduce it bit for bit.
-const OVAL_PAPER_DIGEST: &str = "95c05ddfaa0bb4ac";
+const OVAL_PAPER_DIGEST: &str = "1892c2c94d598d88";
 
 #[wasm_bindgen_test(unsupported = test)]
 fn the_paper_scenario_on_the_oval_has_its_golden_digest() {

@@ -161,6 +161,26 @@ impl SmoothLoop {
         LinePoint { s: wrapped, pos: DVec2::new(px.value, py.value), tangent, kappa, dkappa }
     }
 
+    /// [`SmoothLoop::at`] with one division and one square root instead of six divisions, for
+    /// the planner, which evaluates thousands of points per cycle (divisions were most of this
+    /// function's time there). The values agree with `at` to a few ulp, not to the bit.
+    pub fn at_fast(&self, s: f64) -> LinePoint {
+        let (i, a, wrapped) = self.x.locate_wrapped(s);
+        let (px, py) = (self.x.eval_in(i, a), self.y.eval_in(i, a));
+        let d1 = DVec2::new(px.d1, py.d1);
+        let d2 = DVec2::new(px.d2, py.d2);
+        let d3 = DVec2::new(px.d3, py.d3);
+        let inv_speed = 1.0 / d1.length_squared().sqrt();
+        let inv_speed2 = inv_speed * inv_speed;
+        let inv_speed3 = inv_speed2 * inv_speed;
+        let cross = d1.perp_dot(d2);
+        let kappa = cross * inv_speed3;
+        let dkappa =
+            (d1.perp_dot(d3) * inv_speed3 - 3.0 * cross * d1.dot(d2) * inv_speed3 * inv_speed2) * inv_speed;
+        let tangent = d1 * inv_speed;
+        LinePoint { s: wrapped, pos: DVec2::new(px.value, py.value), tangent, kappa, dkappa }
+    }
+
     /// Cartesian position of Frenet `(s, n)`, m.
     pub fn to_cartesian(&self, f: Frenet) -> DVec2 {
         let p = self.at(f.s);
@@ -285,5 +305,32 @@ mod tests {
             let back = c.project(p, Some(s + 5.0));
             assert!(c.delta_s(s, back.s).abs() < 1e-6 && (back.n - n).abs() < 1e-6, "{s},{n} -> {back:?}");
         }
+    }
+
+    /// `at_fast` is `at` up to rounding: the same interval and s to the bit, the rest within a
+    /// few ulp, on an ellipse (varying curvature and its rate).
+    #[wasm_bindgen_test(unsupported = test)]
+    fn at_fast_is_at_up_to_rounding() {
+        let pts: Vec<DVec2> = (0..300)
+            .map(|k| {
+                let a = core::f64::consts::TAU * k as f64 / 300.0;
+                DVec2::new(300.0 * a.cos(), 120.0 * a.sin())
+            })
+            .collect();
+        let line = SmoothLoop::through(&pts);
+        let (mut differ, mut worst) = (0, 0.0_f64);
+        for k in 0..2000 {
+            let s = -50.0 + line.length() * 1.05 * k as f64 / 2000.0;
+            let (a, b) = (line.at(s), line.at_fast(s));
+            assert_eq!(a.s.to_bits(), b.s.to_bits());
+            assert_eq!(a.pos, b.pos);
+            let close = |x: f64, y: f64, scale: f64| (x - y).abs() <= 1e-14 * scale;
+            assert!(close(a.tangent.x, b.tangent.x, 1.0) && close(a.tangent.y, b.tangent.y, 1.0), "{s}");
+            assert!(close(a.kappa, b.kappa, 1.0 / 120.0), "kappa at {s}: {} vs {}", a.kappa, b.kappa);
+            assert!(close(a.dkappa, b.dkappa, 1e-4), "dkappa at {s}: {} vs {}", a.dkappa, b.dkappa);
+            differ += usize::from(a.kappa != b.kappa || a.dkappa != b.dkappa);
+            worst = worst.max((a.kappa - b.kappa).abs());
+        }
+        assert!(differ > 0, "the rounding differs somewhere (worst {worst:e})");
     }
 }

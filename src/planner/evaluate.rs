@@ -24,6 +24,7 @@
 //!   of lost speed over the horizon, so AG dodges only at the last moment while CD (w_c = 100)
 //!   avoids predicted overlap seconds ahead (calibration runs in the README).
 
+use super::lanes::F;
 use super::limits::Limits;
 use super::{Check, ReferenceLine, WeightSet};
 use crate::vehicle::Vehicle;
@@ -186,26 +187,80 @@ pub struct Station {
     pub(super) rates: crate::track::RoadRates,
     /// 1/ṡ and 1/ṡ², s/m and s²/m² (infinite or meaningless for ṡ ≤ 0, which fails first).
     pub(super) inv_s_dot: [f64; 2],
+    /// What the f32 lanes of the planner's group loop read.
+    pub(super) lanes: StationLanes,
+}
+
+/// A station's values in the lanes' f32 (see [`super::lanes`]), converted once per station.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct StationLanes {
+    /// Time, s.
+    pub t: F,
+    /// ṡ, m/s.
+    pub s_dot: F,
+    /// s̈, m/s².
+    pub s_ddot: F,
+    /// κ, 1/m.
+    pub kappa: F,
+    /// dκ/ds, 1/m².
+    pub dkappa: F,
+    /// 1/ṡ, s/m.
+    pub inv_s_dot: F,
+    /// 1/ṡ², s²/m².
+    pub inv_s_dot2: F,
+    /// sin and cos of pitch, sin and cos of bank.
+    pub trig: [F; 4],
+    /// Road-frame roll and pitch rates, rad/m.
+    pub rates: [F; 2],
+    /// The raceline's speed, m/s.
+    pub v_ref: F,
 }
 
 impl Station {
     /// The reference data at time `t` of the longitudinal profile `lon`.
     pub fn new(reference: &ReferenceLine, lon: &super::Polynomial, t: f64) -> Station {
         let [s, s_dot, s_ddot] = lon.eval(t);
-        let p = reference.line().at(s);
+        let p = reference.line().at_fast(s);
         let road = reference.road_wrapped(p.s);
         let a = &road.attitude;
         let trig = if reference.is_3d() { a.trig() } else { crate::track::AttitudeTrig::FLAT };
+        let rates = a.rates_with(&trig, p.kappa);
         Station {
             t,
             lon: [s, s_dot, s_ddot],
             pos: p.pos,
             normal: p.normal(),
             kappa: [p.kappa, p.dkappa],
-            rates: a.rates_with(&trig, p.kappa),
+            lanes: StationLanes::new(t, [s_dot, s_ddot], [p.kappa, p.dkappa], &trig, &rates, road.v_ref),
+            rates,
             road,
             trig,
             inv_s_dot: [1.0 / s_dot, 1.0 / (s_dot * s_dot)],
+        }
+    }
+}
+
+impl StationLanes {
+    fn new(
+        t: f64,
+        [s_dot, s_ddot]: [f64; 2],
+        [kappa, dkappa]: [f64; 2],
+        trig: &crate::track::AttitudeTrig,
+        rates: &crate::track::RoadRates,
+        v_ref: f64,
+    ) -> StationLanes {
+        let s_dot = s_dot as F;
+        StationLanes {
+            t: t as F,
+            s_dot,
+            s_ddot: s_ddot as F,
+            kappa: kappa as F,
+            dkappa: dkappa as F,
+            inv_s_dot: 1.0 / s_dot,
+            inv_s_dot2: 1.0 / (s_dot * s_dot),
+            trig: [trig.sin_pitch, trig.cos_pitch, trig.sin_bank, trig.cos_bank].map(|x| x as F),
+            rates: [rates.x as F, rates.y as F],
+            v_ref: v_ref as F,
         }
     }
 }

@@ -11,62 +11,75 @@
 //! after the arithmetic, and failed lanes stop accumulating. Measured: about 1.85x faster in
 //! Node wasm (simd128), unchanged natively, where the scalar loop already overlapped well.
 
-use super::evaluate::{self, CostScales, Station, TRACK_LIMIT_SLACK_M, TermCosts};
+use super::evaluate::{self, CostScales, Station, StationLanes, TRACK_LIMIT_SLACK_M, TermCosts};
 use super::lane_exp;
-use super::lanes::{self, Coefficients, LANES, Lanes};
+use super::lanes::{self, Coefficients, F, LANES, Lanes};
 use super::limits::Limits;
 use super::sampling::Group;
 use super::{Candidates, Check, Failure, Prediction, ReferenceLine, WeightSet};
 use crate::vehicle::Vehicle;
 
-/// A proximity factor below this adds nothing measurable to any cost.
-const NEGLIGIBLE: f64 = 1e-12;
+/// A proximity factor below e^this (1e-12) adds nothing measurable to any cost.
+const LOG_NEGLIGIBLE: F = -27.63;
+
+/// Exponents of the proximity Gaussian below this give 0: e^−80 ≈ 2e-35, and anything smaller
+/// would, times a trapezoid weight, leave f32's normal range, whose slow path some processors
+/// take for every lane.
+const LOG_UNDERFLOW: F = -80.0;
 
 /// An opponent's relation to one station that does not depend on the lateral candidate.
 #[derive(Clone, Copy, Debug, Default)]
 struct Opponent {
-    /// exp(−k_s·Δs²)·exp(−4(t/T)²).
-    gaussian: f64,
+    /// ln of the part of the Gaussian shared by every candidate: −k_s·Δs² − k_f·(t/T)².
+    log_gaussian: F,
     /// Whether the footprints overlap longitudinally (|Δs| below the summed half lengths plus
     /// the margin), so only the lateral overlap remains to test per candidate.
     overlaps_s: bool,
     /// The opponent's lateral offset, m.
-    n: f64,
+    n: F,
     /// The opponent's speed, m/s.
-    v: f64,
+    v: F,
     /// Centre distance across below which the footprints (plus the margin) overlap, m.
-    reach_n: f64,
+    reach_n: F,
     /// The room left and right of the opponent ahead of it (see [`evaluate::pinch_room`]):
     /// the caps on the lateral distance its proximity Gaussian sees on either side, m.
-    pinch: (f64, f64),
+    pinch: (F, F),
 }
 
-/// Per-station values shared by every candidate of a group.
+/// Per-station values shared by every candidate of a group, in the lanes' f32.
 struct Shared {
     /// How far beyond the clearance a candidate may be here, m (see [`evaluate::recovery_band`]).
-    recovery: f64,
+    recovery: F,
     /// Largest n inside the clearance, m (the pre-rejection's left bound).
-    left: f64,
+    left: F,
     /// Smallest n inside the clearance, m.
-    right: f64,
+    right: F,
     /// The track-limits check's bounds with the recovery band, m: n must lie in [lo, hi].
-    hi: f64,
+    hi: F,
     /// See `hi`.
-    lo: f64,
+    lo: F,
     /// Trapezoid weight of the point, s.
-    weight: f64,
-    /// max(t, 0.1 s)², s².
-    soon2: f64,
+    weight: F,
+    /// The raceline term's factor on n² here (see [`raceline_weight`]), s.
+    raceline_weight: F,
+    /// 1/max(t, 0.1 s)², 1/s².
+    inv_soon2: F,
 }
 
 /// Scratch buffers for evaluating groups, allocated once per plan and reused by every group.
 pub struct Workspace {
-    stations: Vec<Station>,
+    /// The stations' values the lanes read (the rest of each [`Station`] is not kept: copying
+    /// whole stations into the buffer took a few percent of a plan).
+    stations: Vec<StationLanes>,
     shared: Vec<Shared>,
     /// `opponents[k * count + o]`: opponent o at station k.
     opponents: Vec<Opponent>,
-    /// `n[k]`: the lateral offset of every lane of the current chunk at station k, m.
-    n: Vec<Lanes>,
+    /// `n[i * points + k]`: the lateral offset of lane i of the current chunk at station k, m
+    /// (lane-major, so writing a candidate's points reads it in order).
+    n: Vec<F>,
+    /// `frame[k]`: the reference point and left normal at station k, m (x, y, normal x, normal
+    /// y), apart from the stations so the points are written from contiguous arrays.
+    frame: Vec<[f64; 4]>,
     /// How far outside the clearance the group's first lateral candidate starts, m.
     start_excess: f64,
     /// The vehicle's limits, prepared.
@@ -74,16 +87,16 @@ pub struct Workspace {
     /// The order the group's lateral candidates run in, as indices into its `lat`.
     order: Vec<usize>,
     /// The whole raceline integral of each of the group's lateral candidates, m²·s.
-    raceline: Vec<f64>,
+    raceline: Vec<F>,
     /// The whole velocity integral of each of the group's lateral candidates still in the
     /// running after the speed-only pass, m²/s.
-    velocity: Vec<f64>,
+    velocity: Vec<F>,
     /// Lanes the plan has run through the speed-only pass so far, and how many of them it stopped.
     speed_pass: [usize; 2],
     /// `pinch[k * count + o]`: opponent o's pinch room at station k (see [`Opponent::pinch`]).
     /// It depends on the opponent's prediction alone, so it is found once per plan and kept
     /// across groups, as far as their stations have reached.
-    pinch: Vec<(f64, f64)>,
+    pinch: Vec<(F, F)>,
 }
 
 impl Workspace {
@@ -94,6 +107,7 @@ impl Workspace {
             shared: Vec::new(),
             opponents: Vec::new(),
             n: Vec::new(),
+            frame: Vec::new(),
             start_excess: 0.0,
             limits: Limits::new(vehicle),
             order: Vec::new(),
@@ -134,6 +148,7 @@ pub struct PlanInputs<'a> {
 /// Starts a group in `ws`: no station prepared yet.
 fn begin(ws: &mut Workspace) {
     ws.stations.clear();
+    ws.frame.clear();
     ws.shared.clear();
     ws.opponents.clear();
 }
@@ -159,25 +174,27 @@ fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) 
         let band = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M - recovery;
         let soon = st.t.max(0.1);
         ws.shared.push(Shared {
-            recovery,
-            left: st.road.w_left - clearance,
-            right: clearance - st.road.w_right,
-            hi: st.road.w_left - band,
-            lo: band - st.road.w_right,
-            weight: trapezoid_weight(k, times),
-            soon2: soon * soon,
+            recovery: recovery as F,
+            left: (st.road.w_left - clearance) as F,
+            right: (clearance - st.road.w_right) as F,
+            hi: (st.road.w_left - band) as F,
+            lo: (band - st.road.w_right) as F,
+            weight: trapezoid_weight(k, times) as F,
+            raceline_weight: raceline_weight(k, times, scales.raceline_scale),
+            inv_soon2: (1.0 / (soon * soon)) as F,
         });
-        let fade = libm::exp(-scales.proximity_fade * (st.t / horizon) * (st.t / horizon));
+        let fade = scales.proximity_fade * (st.t / horizon) * (st.t / horizon);
         if ws.pinch.len() == k * opponents.len() {
             ws.pinch.extend(opponents.iter().map(|opp| {
-                evaluate::pinch_room(
+                let (left, right) = evaluate::pinch_room(
                     reference,
                     opp.s[k],
                     opp.n[k],
                     opp.v[k],
                     scales.proximity_pinch_s,
                     clearance,
-                )
+                );
+                (left as F, right as F)
             }));
         }
         ws.opponents.extend(opponents.iter().enumerate().map(|(o, opp)| {
@@ -186,14 +203,15 @@ fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) 
             let gap = scales.proximity_gap(ds, st.lon[1]);
             Opponent {
                 pinch: ws.pinch[k * opponents.len() + o],
-                gaussian: libm::exp(-scales.proximity_ks * gap * gap) * fade,
+                log_gaussian: (-scales.proximity_ks * gap * gap - fade) as F,
                 overlaps_s: ds.abs() < reach_s,
-                n: opp.n[k],
-                v: opp.v[k],
-                reach_n: 0.5 * (vehicle.width_m + opp.width_m) + scales.collision_margin_m,
+                n: opp.n[k] as F,
+                v: opp.v[k] as F,
+                reach_n: (0.5 * (vehicle.width_m + opp.width_m) + scales.collision_margin_m) as F,
             }
         }));
-        ws.stations.push(st);
+        ws.frame.push([st.pos.x, st.pos.y, st.normal.x, st.normal.y]);
+        ws.stations.push(st.lanes);
     }
 }
 
@@ -269,9 +287,8 @@ fn evaluate_portable(
 ) {
     let PlanInputs { vehicle, times, opponents, scales, .. } = *inputs;
     begin(ws);
-    let horizon = times[times.len() - 1];
     let count = opponents.len();
-    ws.n.resize(times.len(), [0.0; LANES]);
+    ws.n.resize(LANES * times.len(), 0.0);
     // An infinite bound prunes nothing, so it is not tested at all.
     let prune = prune.filter(|p| p.bound < f64::INFINITY);
     if prune.is_none() {
@@ -319,7 +336,8 @@ fn evaluate_portable(
         ws.speed_pass[0] += lanes;
         ws.speed_pass[1] += lanes - order.len();
         let known = |j: usize| {
-            TermCosts::weighted_array([ws.raceline[j], ws.velocity[j], 0.0, 0.0, 0.0], p.weights.as_array())
+            let terms = [ws.raceline[j], ws.velocity[j], 0.0, 0.0, 0.0].map(f64::from);
+            TermCosts::weighted_array(terms, p.weights.as_array())
         };
         order.sort_by(|&a, &b| known(a).total_cmp(&known(b)));
     }
@@ -329,7 +347,7 @@ fn evaluate_portable(
         let mut skipped = [false; LANES];
         let known: Option<[Lanes; 2]> = prune.map(|p| {
             let known = [&ws.raceline, &ws.velocity]
-                .map(|sums| std::array::from_fn(|i| lanes_of.get(i).map_or(0.0, |&j| sums[j])));
+                .map(|sums| lanes::each(|i| lanes_of.get(i).map_or(0.0, |&j| sums[j])));
             acc.prune(p, &known, &mut skipped);
             known
         });
@@ -339,7 +357,10 @@ fn evaluate_portable(
                 if prune.is_some() {
                     break;
                 }
-                ws.n[k] = coeffs.eval(t)[0];
+                let n = coeffs.value(t as F);
+                for (i, &n) in n.iter().enumerate() {
+                    ws.n[i * points + k] = n;
+                }
                 continue;
             }
             if prune.is_some() {
@@ -347,9 +368,11 @@ fn evaluate_portable(
             }
             let (st, sh) = (&ws.stations[k], &ws.shared[k]);
             let lat = coeffs.eval(st.t);
-            ws.n[k] = lat[0];
+            for (i, &n) in lat[0].iter().enumerate() {
+                ws.n[i * points + k] = n;
+            }
             let near = &ws.opponents[k * count..(k + 1) * count];
-            point(st, sh, k, &lat, vehicle, &ws.limits, near, scales, horizon, &mut acc);
+            point(st, sh, k, &lat, vehicle, &ws.limits, near, scales, &mut acc);
             if let (Some(p), Some(known)) = (prune, &known) {
                 acc.prune(p, known, &mut skipped);
             }
@@ -360,23 +383,24 @@ fn evaluate_portable(
             let c = first + j;
             if prune.is_none() || acc.alive[i] != 0 {
                 let at = first_point + j * points;
-                let stations = ws.stations.iter().zip(&ws.n);
-                for ((x, y), (st, n)) in
-                    out.x[at..at + points].iter_mut().zip(&mut out.y[at..at + points]).zip(stations)
+                let lane = ws.frame.iter().zip(&ws.n[i * points..(i + 1) * points]);
+                for ((x, y), (&[px, py, nx, ny], &n)) in
+                    out.x[at..at + points].iter_mut().zip(&mut out.y[at..at + points]).zip(lane)
                 {
-                    *x = st.pos.x + st.normal.x * n[i];
-                    *y = st.pos.y + st.normal.y * n[i];
+                    let n = f64::from(n);
+                    *x = px + nx * n;
+                    *y = py + ny * n;
                 }
             }
             out.failure[c] = acc.failure[i];
             out.skipped[c] = skipped[i];
             let t = &acc.terms;
             out.terms[c] = TermCosts {
-                raceline: t[0][i],
-                velocity: t[1][i],
-                acceleration: t[2][i],
-                proximity: t[3][i],
-                collision: t[4][i],
+                raceline: f64::from(t[0][i]),
+                velocity: f64::from(t[1][i]),
+                acceleration: f64::from(t[2][i]),
+                proximity: f64::from(t[3][i]),
+                collision: f64::from(t[4][i]),
             };
         }
     }
@@ -389,8 +413,8 @@ fn evaluate_portable(
 /// The running state of the lanes of one chunk.
 struct Accumulator {
     /// 1 if the lane is a candidate that has passed every check so far, else 0 (unused lanes);
-    /// 64 bits wide to mask f64 lanes.
-    alive: [u64; LANES],
+    /// 32 bits wide to mask f32 lanes.
+    alive: [u32; LANES],
     /// The first failed check so far.
     failure: [Option<Failure>; LANES],
     /// The cost integrals so far, in [`TermCosts`] order.
@@ -400,7 +424,7 @@ struct Accumulator {
 impl Accumulator {
     fn new(used: usize) -> Accumulator {
         Accumulator {
-            alive: std::array::from_fn(|i| u64::from(i < used)),
+            alive: lanes::each(|i| u32::from(i < used)),
             failure: [None; LANES],
             terms: [[0.0; LANES]; 5],
         }
@@ -409,19 +433,21 @@ impl Accumulator {
     /// Stops (and marks in `skipped`) every live lane whose weighted cost so far, with its whole
     /// raceline and velocity integrals `known` in place of the parts summed so far, exceeds the
     /// bound. A lane that passes every point ends with exactly those integrals, the other sums
-    /// only grow, and they are weighted in the order of [`TermCosts::weighted`], so a lane
-    /// stopped here ends above the bound too, and one that ends equal to it (a tie the lowest
-    /// index wins) is never stopped.
+    /// only grow, and they are widened to f64 and weighted in the order of
+    /// [`TermCosts::weighted`] as the final terms are, so a lane stopped here ends above the
+    /// bound too, and one that ends equal to it (a tie the lowest index wins) is never stopped.
     #[inline(always)]
     fn prune(&mut self, prune: Prune, known: &[Lanes; 2], skipped: &mut [bool; LANES]) {
         let w = prune.weights.as_array();
         for (i, (alive, skipped)) in self.alive.iter_mut().zip(skipped).enumerate() {
             // Without the speed-only pass the velocity integral is not known (0): the sum so far
             // serves. Either is at most the lane's final sum, so the larger is the tighter bound.
-            let terms = std::array::from_fn(|j| match j {
-                0 => known[0][i],
-                1 => lanes::max(known[1][i], self.terms[1][i]),
-                _ => self.terms[j][i],
+            let terms = std::array::from_fn(|j| {
+                f64::from(match j {
+                    0 => known[0][i],
+                    1 => lanes::max(known[1][i], self.terms[1][i]),
+                    _ => self.terms[j][i],
+                })
             });
             if *alive != 0 && TermCosts::weighted_array(terms, w) > prune.bound {
                 *alive = 0;
@@ -435,13 +461,12 @@ impl Accumulator {
 /// as [`point`] sums it for a lane that passes every point, so the two agree to the bit.
 #[inline(always)]
 fn raceline_integral(coeffs: &Coefficients, times: &[f64], scale: f64) -> Lanes {
-    let horizon = times[times.len() - 1];
     let mut sum = [0.0; LANES];
     for (k, &t) in times.iter().enumerate() {
-        let w = scale * trapezoid_weight(k, times);
-        let n = coeffs.value(t);
+        let w = raceline_weight(k, times, scale);
+        let n = coeffs.value(t as F);
         for i in 0..LANES {
-            sum[i] += raceline_cost(w, n[i], t, horizon);
+            sum[i] += raceline_cost(w, n[i]);
         }
     }
     sum
@@ -461,27 +486,28 @@ fn velocity_integral(
     prune: Prune,
 ) -> (Lanes, [bool; LANES]) {
     let coeffs = Coefficients::select(&group.lat, lanes_of);
-    let raceline: Lanes = std::array::from_fn(|i| lanes_of.get(i).map_or(0.0, |&j| ws.raceline[j]));
-    let overspeed = inputs.scales.overspeed_factor;
+    let raceline: Lanes = lanes::each(|i| lanes_of.get(i).map_or(0.0, |&j| ws.raceline[j]));
+    let overspeed = inputs.scales.overspeed_factor as F;
     let w = prune.weights.as_array();
     let within = |live: [bool; LANES], sum: &Lanes| -> [bool; LANES] {
-        std::array::from_fn(|i| {
-            live[i] && TermCosts::weighted_array([raceline[i], sum[i], 0.0, 0.0, 0.0], w) <= prune.bound
+        lanes::each(|i| {
+            let terms = [raceline[i], sum[i], 0.0, 0.0, 0.0].map(f64::from);
+            live[i] && TermCosts::weighted_array(terms, w) <= prune.bound
         })
     };
     let mut sum = [0.0; LANES];
-    let mut live: [bool; LANES] = std::array::from_fn(|i| i < lanes_of.len());
+    let mut live: [bool; LANES] = lanes::each(|i| i < lanes_of.len());
     for k in 0..inputs.times.len() {
         live = within(live, &sum);
         if !live.contains(&true) {
             break;
         }
         prepare_to(ws, inputs, group, k);
-        let (st, weight) = (&ws.stations[k], ws.shared[k].weight);
-        let (n, n_dot) = (coeffs.value(st.t), coeffs.rate(st.t));
+        let (l, weight) = (&ws.stations[k], ws.shared[k].weight);
+        let (n, n_dot) = (coeffs.value(l.t), coeffs.rate(l.t));
         for i in 0..LANES {
-            let [_, _, h] = lanes::stretch(st.kappa[0], st.inv_s_dot[0], n[i], n_dot[i]);
-            sum[i] += velocity_cost(weight, st.lon[1] * h, st.road.v_ref, overspeed);
+            let [_, _, h] = lanes::stretch(l.kappa, l.inv_s_dot, n[i], n_dot[i]);
+            sum[i] += velocity_cost(weight, l.s_dot * h, l.v_ref, overspeed);
         }
     }
     (sum, within(live, &sum))
@@ -499,7 +525,7 @@ fn speed_pass_pays([run, stopped]: [usize; 2]) -> bool {
 /// c_v at speed `v` against the target `v_ref` (m/s), over-speed weighted by `overspeed`,
 /// times the point's trapezoid weight `w` (s), m²/s.
 #[inline(always)]
-fn velocity_cost(w: f64, v: f64, v_ref: f64, overspeed: f64) -> f64 {
+fn velocity_cost(w: F, v: F, v_ref: F, overspeed: F) -> F {
     let dv = v - v_ref;
     w * if dv > 0.0 { overspeed * dv * dv } else { dv * dv }
 }
@@ -512,11 +538,18 @@ fn trapezoid_weight(k: usize, times: &[f64]) -> f64 {
     if k == 0 || k == last { 0.5 * dt } else { dt }
 }
 
-/// c_rl at lateral offset `n` (m) and time `t` (s), ramped in over `horizon` (s), times `w`:
-/// the point's trapezoid weight (s) times the raceline scale. m²·s.
+/// The factor on n² of c_rl at point `k` of `times` with the raceline scale `scale`: the
+/// point's trapezoid weight (s) times the ramp t/T times the scale, s.
 #[inline(always)]
-fn raceline_cost(w: f64, n: f64, t: f64, horizon: f64) -> f64 {
-    w * n * n * t / horizon
+fn raceline_weight(k: usize, times: &[f64], scale: f64) -> F {
+    let horizon = times[times.len() - 1];
+    (scale * trapezoid_weight(k, times) * times[k] / horizon) as F
+}
+
+/// c_rl at lateral offset `n` (m) times `w`, the point's [`raceline_weight`], m²·s.
+#[inline(always)]
+fn raceline_cost(w: F, n: F) -> F {
+    w * n * n
 }
 
 /// One point of every lane: the five checks and, for the lanes still alive that pass them, the
@@ -527,7 +560,7 @@ fn raceline_cost(w: f64, n: f64, t: f64, horizon: f64) -> f64 {
 #[allow(clippy::too_many_arguments)] // inlined into the loop; a struct would only rename them
 #[inline(always)]
 fn point(
-    st: &Station,
+    st: &StationLanes,
     sh: &Shared,
     k: usize,
     lat: &[Lanes; 3],
@@ -535,31 +568,32 @@ fn point(
     limits: &Limits,
     near: &[Opponent],
     scales: &CostScales,
-    horizon: f64,
     acc: &mut Accumulator,
 ) {
     let n = &lat[0];
     let p = lanes::kinematics(st, lat, vehicle);
     let engine = limits.exceeds_engine_lanes(&p.v, &p.ax);
     let u = limits.utilisation_lanes(&p.v, &p.load, &p.ax, &p.ay);
+    let bounds = limits.lanes();
     let held = k > 0;
-    let no_progress = st.lon[1] <= 0.0;
-    let (half_l, half_w) = (0.5 * vehicle.length_m, 0.5 * vehicle.width_m);
-    let w = sh.weight;
-    let w_raceline = scales.raceline_scale * w;
+    // In f32, so a ṡ too small for f32 (whose reciprocal is then infinite) counts as none.
+    let no_progress = st.s_dot <= 0.0;
+    let (half_l, half_w) = ((0.5 * vehicle.length_m) as F, (0.5 * vehicle.width_m) as F);
+    let (w, w_raceline) = (sh.weight, sh.raceline_weight);
     // 0: passes; otherwise 1 + the index in Check::ALL. Later assignments win, so the checks
-    // are applied last-tested first. 64-bit codes have the width of the f64 compares they come
+    // are applied last-tested first. 32-bit codes have the width of the f32 compares they come
     // from, so the loop vectorises.
-    let mut code = [0u64; LANES];
+    let mut code = [0u32; LANES];
     for i in 0..LANES {
         let n = n[i];
         let corner = lanes::max(half_l * p.sin_chi[i].abs() - half_w * (1.0 - p.cos_chi[i]), 0.0);
         let off = (n + corner > sh.hi) | (n - corner < sh.lo);
         let outside = lanes::max(lanes::max(n - sh.left, sh.right - n), 0.0) > sh.recovery;
-        let mut c = if held & (u[i] > 1.0) { 5 } else { 0 };
+        // A NaN utilisation fails too.
+        let mut c = if held & ((u[i] > 1.0) | u[i].is_nan()) { 5 } else { 0 };
         c = if held & off { 3 } else { c };
-        c = if held & (p.v[i] > limits.v_max) { 2 } else { c };
-        c = if held & (p.kappa[i].abs() > limits.kappa_max) { 1 } else { c };
+        c = if held & (p.v[i] > bounds.v_max) { 2 } else { c };
+        c = if held & (p.kappa[i].abs() > bounds.kappa_max) { 1 } else { c };
         c = if no_progress { 2 } else { c };
         c = if p.q[i] <= 0.0 { 1 } else { c };
         code[i] = if held & outside { 3 } else { c };
@@ -571,42 +605,43 @@ fn point(
             code[i] = if engine[i] & ((code[i] == 0) | (code[i] == 5)) { 4 } else { code[i] };
         }
     }
+    let overspeed = scales.overspeed_factor as F;
+    let v_ref = st.v_ref;
     let mut costs = [[0.0; LANES]; 5];
     for i in 0..LANES {
-        let n = n[i];
         let u2 = u[i] * u[i];
         let u8 = u2 * u2 * u2 * u2;
-        costs[0][i] = raceline_cost(w_raceline, n, st.t, horizon);
-        costs[1][i] = velocity_cost(w, p.v[i], st.road.v_ref, scales.overspeed_factor);
+        costs[0][i] = raceline_cost(w_raceline, n[i]);
+        costs[1][i] = velocity_cost(w, p.v[i], v_ref, overspeed);
         costs[2][i] = w * u8;
     }
     // All ones for the lanes still alive that pass here, else 0: a mask that keeps their costs.
-    let live: [u64; LANES] =
-        std::array::from_fn(|i| 0u64.wrapping_sub(acc.alive[i] & u64::from(code[i] == 0)));
+    let live: [u32; LANES] = lanes::each(|i| 0u32.wrapping_sub(acc.alive[i] & u32::from(code[i] == 0)));
     let (mut c_pr, mut c_c) = ([0.0; LANES], [0.0; LANES]);
+    let (kn, collision_scale) = (scales.proximity_kn as F, scales.collision_scale as F);
     for opp in near {
-        if opp.gaussian > NEGLIGIBLE {
+        if opp.log_gaussian > LOG_NEGLIGIBLE {
             let (left, right) = opp.pinch;
-            let arg: Lanes = std::array::from_fn(|i| {
+            let arg: Lanes = lanes::each(|i| {
                 // Beside the opponent no farther than the road ahead of it leaves room for (an
-                // infinite room with the pinch off: |Δn| as it is). Compares as selects, since
-                // f64::min is a call on wasm32.
+                // infinite room with the pinch off: |Δn| as it is).
                 let dn = opp.n - n[i];
                 let room = if dn < 0.0 { left } else { right };
                 let dn = dn.abs();
                 let dn = if dn > room { room } else { dn };
-                -scales.proximity_kn * dn * dn
+                opp.log_gaussian - kn * dn * dn
             });
             let e = lane_exp::exp(&arg);
             // A lane that is not live only ever adds +0, leaving its +0 sum as is.
             for i in 0..LANES {
-                c_pr[i] += keep(opp.gaussian * e[i], live[i]);
+                let e = if arg[i] < LOG_UNDERFLOW { 0.0 } else { e[i] };
+                c_pr[i] += keep(e, live[i]);
             }
         }
         if opp.overlaps_s {
             for i in 0..LANES {
                 let dn = opp.n - n[i];
-                let hit = scales.collision_scale * ((p.v[i] - opp.v).abs() + 1.0) / sh.soon2;
+                let hit = collision_scale * ((p.v[i] - opp.v).abs() + 1.0) * sh.inv_soon2;
                 c_c[i] += if dn.abs() < opp.reach_n { hit } else { 0.0 };
             }
         }
@@ -635,6 +670,6 @@ fn point(
 /// `x` where `mask` is all ones, +0 where it is 0: a select written as a bitwise and, which
 /// vectorises where LLVM would otherwise branch per lane.
 #[inline(always)]
-fn keep(x: f64, mask: u64) -> f64 {
-    f64::from_bits(x.to_bits() & mask)
+fn keep(x: F, mask: u32) -> F {
+    F::from_bits(x.to_bits() & mask)
 }

@@ -1,89 +1,44 @@
-//! `libm::exp` for every lane of a [`Lanes`] array at once, bit for bit.
+//! e^x for every lane of a [`Lanes`] array at once, in f32, the same bits on every target.
 //!
-//! libm's exp (FreeBSD's e_exp.c) is scalar with branches, so the proximity cost, which needs
-//! one per candidate point and opponent, could not vectorise. Here its branches become selects
-//! and its float-to-integer steps exact float tricks, so every lane does the same IEEE
-//! operations in the same order as libm (no FMA) and gets the same bits, natively and in wasm.
-//! Lanes outside the range where those tricks are exact (|x| ≥ 708, NaN) are recomputed with
-//! libm itself.
+//! The proximity cost needs one exponential per candidate point and opponent; a library call
+//! would keep that loop scalar. Here it is Cephes' `expf` as straight-line selects and float
+//! tricks: x = k·ln 2 + r with |r| ≤ ½ln 2, e^r by a degree-7 polynomial (about 1 ulp), 2^k put
+//! into the exponent bits. Only IEEE operations in a fixed order (no FMA), so natively and in
+//! wasm every lane gets the same bits.
 
-use super::lanes::{LANES, Lanes};
+use super::lanes::{F, LANES, Lanes};
 
-// libm's constants, by their bits (as libm lists them).
-const LN2HI: f64 = f64::from_bits(0x3fe62e42_fee00000);
-const LN2LO: f64 = f64::from_bits(0x3dea39ef_35793c76);
-const INVLN2: f64 = f64::from_bits(0x3ff71547_652b82fe);
-const P1: f64 = f64::from_bits(0x3fc55555_5555553e);
-const P2: f64 = f64::from_bits(0xbf66c16c_16bebd93);
-const P3: f64 = f64::from_bits(0x3f11566a_af25de2c);
-const P4: f64 = f64::from_bits(0xbebbbd41_c5d26bf1);
-const P5: f64 = f64::from_bits(0x3e663769_72bea4d0);
+const LOG2E: F = std::f32::consts::LOG2_E;
+/// ln 2 in two parts, the first with few enough bits that k·LN2_HI is exact for |k| ≤ 127.
+const LN2_HI: F = 0.693_359_4;
+const LN2_LO: F = -2.121_944_4e-4;
+/// Cephes' minimax coefficients of (e^r − 1 − r)/r² − …, highest power first.
+const P: [F; 6] = [1.987_569_1e-4, 1.398_199_9e-3, 8.333_452e-3, 4.166_579_6e-2, 1.666_666_5e-1, 0.5];
+/// 1.5·2²³: adding it rounds a float of magnitude below 2²² to an integer k and leaves k in
+/// the low mantissa bits.
+const ROUND: F = 12_582_912.0;
+/// Results stay normal f32 numbers in [e^LOW, e^HIGH]; arguments are clamped there.
+const LOW: F = -87.0;
+/// See [`LOW`].
+const HIGH: F = 88.0;
 
-/// libm compares the high word of |x|; for non-negative doubles the bit order is the numeric
-/// order, so `high word > h` is `|x| ≥` the double whose high word is h + 1 and low word 0.
-const fn above_high_word(h: u64) -> f64 {
-    f64::from_bits((h + 1) << 32)
-}
-
-/// |x| > 0.5·ln 2: reduce by k = ±1 or more.
-const REDUCE: f64 = above_high_word(0x3fd62e42);
-/// |x| ≥ 1.5·ln 2: k = trunc(x/ln 2 ± 0.5).
-const REDUCE_FAR: f64 = above_high_word(0x3ff0a2b2 - 1);
-/// |x| > 2⁻²⁸ (below it exp(x) = 1 + x).
-const NOT_TINY: f64 = above_high_word(0x3e300000);
-/// Below this |x| the result and 2^k are normal numbers (k within [−1022, 1022]) and libm takes
-/// none of its overflow or underflow paths.
-const FAST_LIMIT: f64 = 708.0;
-/// 1.5·2⁵²: adding and subtracting it rounds a double of magnitude below 2⁵¹ to an integer.
-const ROUND: f64 = 6_755_399_441_055_744.0;
-/// 2⁵² + 1023: adding it to an integer k in [−1022, 1023] puts k + 1023 in the low mantissa bits.
-const EXPONENT: f64 = 4_503_599_627_371_519.0;
-
-/// `libm::exp` of every lane, bit-identical to it for every input.
+/// e^x of every lane (x clamped to [−87, 88]; NaN gives NaN), within 2 ulp of the exact value.
 #[inline(always)]
 pub fn exp(x: &Lanes) -> Lanes {
     let mut out = [0.0; LANES];
-    let mut rare = false;
     for i in 0..LANES {
         let x = x[i];
-        let ax = x.abs();
-        rare |= ax.is_nan() | (ax >= FAST_LIMIT);
-        let negative = x < 0.0;
-        // k = (INVLN2·x ± 0.5) as i32, truncated toward zero, done in floats.
-        let v = INVLN2 * x + if negative { -0.5 } else { 0.5 };
-        let nearest = (v + ROUND) - ROUND;
-        let far_k = if v >= 0.0 {
-            if nearest > v { nearest - 1.0 } else { nearest }
-        } else if nearest < v {
-            nearest + 1.0
-        } else {
-            nearest
-        };
-        let near_k = if negative { -1.0 } else { 1.0 };
-        let reduce = ax >= REDUCE;
-        let k = if ax >= REDUCE_FAR {
-            far_k
-        } else if reduce {
-            near_k
-        } else {
-            0.0
-        };
-        let hi = if reduce { x - k * LN2HI } else { x };
-        let lo = if reduce { k * LN2LO } else { 0.0 };
-        let r = if reduce { hi - lo } else { x };
-        let xx = r * r;
-        let c = r - xx * (P1 + xx * (P2 + xx * (P3 + xx * (P4 + xx * P5))));
-        let y = 1.0 + (r * c / (2.0 - c) - lo + hi);
-        // scalbn(y, k) for k in range is exactly y·2^k; k = 0 multiplies by 1.
-        let scale = f64::from_bits((k + EXPONENT).to_bits() << 52);
-        out[i] = if ax >= NOT_TINY { y * scale } else { 1.0 + x };
-    }
-    if rare {
-        for (o, &x) in out.iter_mut().zip(x) {
-            if x.is_nan() || x.abs() >= FAST_LIMIT {
-                *o = libm::exp(x);
-            }
-        }
+        let x = if x < LOW { LOW } else { x };
+        let x = if x > HIGH { HIGH } else { x };
+        let big = x * LOG2E + ROUND;
+        let k = big - ROUND;
+        let r = (x - k * LN2_HI) - k * LN2_LO;
+        let rr = r * r;
+        let poly = ((((P[0] * r + P[1]) * r + P[2]) * r + P[3]) * r + P[4]) * r + P[5];
+        let y = poly * rr + r + 1.0;
+        // 2^k: k + 127 shifted into the exponent field (k is in [−126, 127] after the clamp).
+        let biased = big.to_bits().wrapping_sub(ROUND.to_bits()).wrapping_add(127);
+        out[i] = y * F::from_bits(biased << 23);
     }
     out
 }
@@ -94,42 +49,39 @@ mod tests {
     use crate::rng::Rng;
     use wasm_bindgen_test::wasm_bindgen_test;
 
-    fn check(values: &[f64]) {
+    fn check(values: &[F]) -> f64 {
+        let mut worst: f64 = 0.0;
         for chunk in values.chunks(LANES) {
             let mut lanes = [0.0; LANES];
             lanes[..chunk.len()].copy_from_slice(chunk);
-            let got = exp(&lanes);
-            for (g, &x) in got.iter().zip(&lanes) {
-                let want = libm::exp(x);
-                assert!(
-                    g.to_bits() == want.to_bits() || (g.is_nan() && want.is_nan()),
-                    "exp({x:e}) = {g:e}, libm {want:e}"
-                );
+            for (&got, &x) in exp(&lanes).iter().zip(&lanes) {
+                let want = f64::from(x.clamp(LOW, HIGH)).exp();
+                let ulps = (f64::from(got) - want).abs() / (want * f64::from(F::EPSILON));
+                assert!(ulps <= 2.0, "exp({x:e}) = {got:e}, exact {want:e}: {ulps:.2} ulp");
+                worst = worst.max(ulps);
             }
         }
+        worst
     }
 
-    /// Every branch of libm's exp and both sides of every threshold give libm's bits.
+    /// Within 2 ulp of the exact exponential everywhere, at the reduction's edges (x/ln 2 on and
+    /// next to half-integers) and at the clamps; NaN stays NaN.
     #[wasm_bindgen_test(unsupported = test)]
-    fn lanes_match_libm_exp_bit_for_bit() {
-        let mut values = vec![0.0, -0.0, f64::INFINITY, f64::NEG_INFINITY, f64::NAN, f64::MIN_POSITIVE];
-        for edge in [REDUCE, REDUCE_FAR, NOT_TINY, FAST_LIMIT, 708.396_418_532_264_1, 709.78, 745.13] {
-            for x in [edge, edge.next_down(), edge.next_up()] {
-                values.extend([x, -x]);
-            }
-        }
+    fn lanes_are_within_two_ulp_of_exp() {
+        let mut values = vec![0.0, -0.0, LOW, HIGH, -1000.0, 1000.0, F::INFINITY, F::NEG_INFINITY, 1e-30];
         let mut rng = Rng::new(11);
-        for _ in 0..20_000 {
-            values.push(rng.uniform(-50.0, 1.0));
-            values.push(rng.uniform(-750.0, 750.0));
-            values.push(rng.uniform(-1.2, 1.2));
-            values.push(rng.uniform(-1e-7, 1e-7));
+        for _ in 0..50_000 {
+            values.push(rng.uniform(-90.0, 90.0) as F);
+            values.push(rng.uniform(-1.0, 1.0) as F);
+            values.push(rng.uniform(-1e-6, 1e-6) as F);
         }
-        // Points where x/ln 2 ± 0.5 lands on or next to an integer: the truncation's edges.
-        for k in -1030..=1030 {
-            let x = (f64::from(k) - 0.5) / INVLN2;
+        for k in -126..=127 {
+            let x = (k as F - 0.5) / LOG2E;
             values.extend([x, x.next_down(), x.next_up()]);
         }
-        check(&values);
+        let worst = check(&values);
+        assert!(worst > 0.01, "the f32 result is not exact either ({worst} ulp)");
+        let nan = exp(&[F::NAN; LANES]);
+        assert!(nan.iter().all(|v| v.is_nan()));
     }
 }

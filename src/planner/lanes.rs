@@ -1,36 +1,47 @@
 //! The per-point arithmetic of [`super::evaluate`] for up to [`LANES`] lateral candidates at
-//! once, as fixed-size arrays with one straight-line loop per stage: LLVM turns each loop into
-//! f64x2 SIMD (SSE2 natively, simd128 on wasm32). Every lane does the same IEEE operations in
-//! the same order as the scalar formulas (no FMA, `f64::sqrt` is exactly rounded like
-//! `libm::sqrt`), so results are bit-identical to them and across targets.
+//! once, as fixed-size arrays of f32 with one straight-line loop per stage: LLVM turns each loop
+//! into SIMD (AVX2 or AVX-512 natively where present, simd128 on wasm32). f32 lanes do twice the
+//! work per instruction of f64 ones; a trajectory point needs nothing like f64's precision (its
+//! offsets are good to a few µm, its accelerations to 1e-7 relative; the track check keeps 2 cm
+//! of slack). Every lane does the same IEEE operations in the same order on every target (no FMA;
+//! square roots and divisions are exactly rounded), so results are bit-identical across targets.
+//! The reference-line stations, the polynomials and the positions drawn stay f64.
 
 use super::Polynomial;
-use super::evaluate::Station;
+use super::evaluate::StationLanes;
 use crate::dynamics::MIN_LOAD_FACTOR;
 use crate::vehicle::{G_MPS2, Vehicle};
 
-/// Lateral candidates evaluated together; a group's 15 to 17 are split into chunks of this many.
-/// Eight beat sixteen by 8 to 10 % natively and in Node wasm (fewer values live per stage, so
-/// fewer spills), and four was slower again (session 4, alternating runs); the lanes do the same
-/// operations whatever the width, so results are bit-identical.
-pub const LANES: usize = 8;
+/// Lateral candidates evaluated together: a group's 15 fit one chunk (16 or 17 take two). In
+/// f32 sixteen lanes fill one AVX-512 register and four simd128 ones, and halve the per-chunk
+/// work (station values, checks, branches) against eight; with f64 lanes eight had beaten
+/// sixteen (session 4). The lanes do the same operations whatever the width, so a plan's
+/// candidates are bit-identical with any width.
+pub const LANES: usize = 16;
+
+/// The lanes' number type.
+pub type F = f32;
 
 /// One value per lane.
-pub type Lanes = [f64; LANES];
+pub type Lanes = [F; LANES];
 
-/// [`f64::max`] to the bit (a NaN loses to a number). On wasm32 `f64::max` is a call to libm's
-/// `fmax` (wasm's own `f64.max` returns NaN when either is NaN), and a call in a lane loop keeps
-/// it scalar, so there it is [`fmax_select`]; natively `f64::max` is already a few vector
-/// instructions (the select measured 3–4 % slower on the 1200-candidate cycle).
+/// The array of `f(i)` for every lane i. `std::array::from_fn` is not always inlined at 16
+/// lanes, and a call inside the group loop, compiled for wider registers than its callee, costs
+/// more than the arithmetic it holds.
 #[inline(always)]
-pub fn max(a: f64, b: f64) -> f64 {
-    if cfg!(target_arch = "wasm32") { fmax_select(a, b) } else { a.max(b) }
+pub fn each<T: Copy + Default>(f: impl Fn(usize) -> T) -> [T; LANES] {
+    let mut out = [T::default(); LANES];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = f(i);
+    }
+    out
 }
 
-/// libm's `fmax` as compares and a select, which vectorise.
+/// The larger of `a` and `b` (`b` if either is NaN) as a compare and a select, which vectorise
+/// on every target (on wasm32 `f32::max` is a call).
 #[inline(always)]
-fn fmax_select(a: f64, b: f64) -> f64 {
-    if a >= b || b.is_nan() { a } else { b }
+pub fn max(a: F, b: F) -> F {
+    if a > b { a } else { b }
 }
 
 /// Up to [`LANES`] lateral polynomials, coefficient-major, so one coefficient of every lane
@@ -56,7 +67,7 @@ impl Coefficients {
         let mut c = [[0.0; LANES]; 6];
         for i in 0..LANES {
             for (row, &ci) in c.iter_mut().zip(&lane(i).c) {
-                row[i] = ci;
+                row[i] = ci as F;
             }
         }
         Coefficients { c }
@@ -64,26 +75,23 @@ impl Coefficients {
 
     /// n of every lane at `t`, the same bits as the first of [`Coefficients::eval`].
     #[inline(always)]
-    pub fn value(&self, t: f64) -> Lanes {
+    pub fn value(&self, t: F) -> Lanes {
         let [c0, c1, c2, c3, c4, c5] = &self.c;
-        std::array::from_fn(|i| c0[i] + t * (c1[i] + t * (c2[i] + t * (c3[i] + t * (c4[i] + t * c5[i])))))
+        each(|i| c0[i] + t * (c1[i] + t * (c2[i] + t * (c3[i] + t * (c4[i] + t * c5[i])))))
     }
 
     /// ṅ of every lane at `t`, the same bits as the second of [`Coefficients::eval`].
     #[inline(always)]
-    pub fn rate(&self, t: f64) -> Lanes {
+    pub fn rate(&self, t: F) -> Lanes {
         let [_, c1, c2, c3, c4, c5] = &self.c;
-        std::array::from_fn(|i| {
-            c1[i] + t * (2.0 * c2[i] + t * (3.0 * c3[i] + t * (4.0 * c4[i] + t * 5.0 * c5[i])))
-        })
+        each(|i| c1[i] + t * (2.0 * c2[i] + t * (3.0 * c3[i] + t * (4.0 * c4[i] + t * 5.0 * c5[i]))))
     }
 
-    /// n, ṅ, n̈ of every lane at `t`, as [`Polynomial::eval`] computes them.
+    /// n, ṅ, n̈ of every lane at `t`, as [`Polynomial::eval`] computes them (in f32).
     #[inline(always)]
-    pub fn eval(&self, t: f64) -> [Lanes; 3] {
+    pub fn eval(&self, t: F) -> [Lanes; 3] {
         let [_, _, c2, c3, c4, c5] = &self.c;
-        let a =
-            std::array::from_fn(|i| 2.0 * c2[i] + t * (6.0 * c3[i] + t * (12.0 * c4[i] + t * 20.0 * c5[i])));
+        let a = each(|i| 2.0 * c2[i] + t * (6.0 * c3[i] + t * (12.0 * c4[i] + t * 20.0 * c5[i])));
         [self.value(t), self.rate(t), a]
     }
 }
@@ -92,7 +100,7 @@ impl Coefficients {
 /// ṡ·h), from the reference curvature `kappa` (1/m), 1/ṡ `inv_s_dot` (s/m), n (m) and ṅ (m/s).
 /// One function for [`kinematics`] and the planner's speed-only pass, which must agree to the bit.
 #[inline(always)]
-pub fn stretch(kappa: f64, inv_s_dot: f64, n: f64, n_dot: f64) -> [f64; 3] {
+pub fn stretch(kappa: F, inv_s_dot: F, n: F, n_dot: F) -> [F; 3] {
     let q = 1.0 - kappa * n;
     let n1 = n_dot * inv_s_dot;
     [q, n1, (q * q + n1 * n1).sqrt()]
@@ -119,18 +127,17 @@ pub struct LaneKinematics {
 }
 
 /// The kinematics of [`super::evaluate::kinematics_unchecked`] and the apparent accelerations
-/// of [`crate::dynamics::apparent`] for every lane at `st` (meaningless where q ≤ 0 or ṡ ≤ 0,
-/// which the caller tests).
+/// of [`crate::dynamics::apparent`] for every lane at the station `l`, in f32 (meaningless where q ≤ 0 or
+/// ṡ ≤ 0, which the caller tests).
 #[inline(always)]
-pub fn kinematics(st: &Station, lat: &[Lanes; 3], vehicle: &Vehicle) -> LaneKinematics {
+pub fn kinematics(l: &StationLanes, lat: &[Lanes; 3], vehicle: &Vehicle) -> LaneKinematics {
     let [n, n_dot, n_ddot] = lat;
-    let [_, s_dot, s_ddot] = st.lon;
-    let [kappa, dkappa] = st.kappa;
-    let [inv_s_dot, inv_s_dot2] = st.inv_s_dot;
-    let trig = &st.trig;
-    let (sm, cm, sp, cp) = (trig.sin_pitch, trig.cos_pitch, trig.sin_bank, trig.cos_bank);
-    let (rx, ry) = (st.rates.x, st.rates.y);
-    let (drag, mass) = (vehicle.drag_coeff_kg_per_m, vehicle.mass_kg);
+    let (s_dot, s_ddot, kappa, dkappa) = (l.s_dot, l.s_ddot, l.kappa, l.dkappa);
+    let (inv_s_dot, inv_s_dot2) = (l.inv_s_dot, l.inv_s_dot2);
+    let [sm, cm, sp, cp] = l.trig;
+    let [rx, ry] = l.rates;
+    let (drag, mass) = (vehicle.drag_coeff_kg_per_m as F, vehicle.mass_kg as F);
+    let g = G_MPS2 as F;
     // Separate arrays, not one zeroed struct: LLVM cleared the whole struct with a memset call
     // at every point before overwriting it.
     let [mut q_out, mut v_out, mut sin_out, mut cos_out] = [[0.0; LANES]; 4];
@@ -153,15 +160,15 @@ pub fn kinematics(st: &Station, lat: &[Lanes; 3], vehicle: &Vehicle) -> LaneKine
         let ay = kappa_path * v * v;
         let (sc, cc) = (sin_chi, cos_chi);
         let drag_decel = drag * v * v / mass;
-        let vertical = G_MPS2 * cm * cp - (-rx * sc + ry * cc) * s_dot * v;
+        let vertical = g * cm * cp - (-rx * sc + ry * cc) * s_dot * v;
         q_out[i] = q;
         v_out[i] = v;
         sin_out[i] = sin_chi;
         cos_out[i] = cos_chi;
         kappa_out[i] = kappa_path;
-        ax_out[i] = ax + drag_decel + G_MPS2 * (-sm * cc + cm * sp * sc);
-        ay_out[i] = ay + G_MPS2 * (sm * sc + cm * sp * cc);
-        load_out[i] = max(vertical / G_MPS2, MIN_LOAD_FACTOR);
+        ax_out[i] = ax + drag_decel + g * (-sm * cc + cm * sp * sc);
+        ay_out[i] = ay + g * (sm * sc + cm * sp * cc);
+        load_out[i] = max(vertical / g, MIN_LOAD_FACTOR as F);
     }
     LaneKinematics {
         q: q_out,
@@ -178,42 +185,35 @@ pub fn kinematics(st: &Station, lat: &[Lanes; 3], vehicle: &Vehicle) -> LaneKine
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::{ReferenceLine, kinematics as scalar_kinematics};
+    use crate::planner::{ReferenceLine, Station, kinematics as scalar_kinematics};
     use crate::rng::Rng;
     use crate::track::shipped;
     use wasm_bindgen_test::wasm_bindgen_test;
 
-    /// The select is libm's `fmax` to the bit on every target (NaNs and signed zeros included),
-    /// and `max` is `f64::max` to the bit (on wasm32, where it is the select, that is the `fmax`
-    /// `f64::max` calls). `f64::max` leaves the sign of max(+0, −0) open, so there `max` is
-    /// compared by value.
+    /// `max` is the larger of two numbers, and the second where either is NaN.
     #[wasm_bindgen_test(unsupported = test)]
-    fn max_is_f64_max_bit_for_bit() {
-        let same = |x: f64, y: f64| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan());
-        let values = [0.0, -0.0, 1e-300, -2.5, 3.0, 0.2, 1e300, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+    fn max_takes_the_larger_and_the_second_on_nan() {
+        let values = [0.0, 1e-30, -2.5, 3.0, 0.2, 1e30, F::INFINITY, F::NEG_INFINITY];
         for &a in &values {
             for &b in &values {
-                let (select, fmax) = (fmax_select(a, b), libm::fmax(a, b));
-                assert!(same(select, fmax), "select({a}, {b}) = {select}, fmax {fmax}");
-                let (got, want) = (max(a, b), a.max(b));
-                if a == 0.0 && b == 0.0 {
-                    assert_eq!(got, want);
-                } else {
-                    assert!(same(got, want), "max({a}, {b}): {got} vs {want}");
-                }
+                assert_eq!(max(a, b), a.max(b), "max({a}, {b})");
             }
+            assert!(max(a, F::NAN).is_nan());
+            assert_eq!(max(F::NAN, a), a);
         }
     }
 
-    /// The lane loop repeats the scalar formulas for vectorisation; they must agree to the bit,
-    /// on a banked track so the apparent-acceleration terms are exercised too.
+    /// The f32 lanes agree with the f64 scalar formulas to f32 precision, on a banked track so
+    /// the apparent-acceleration terms are exercised too: each quantity within 2e-5 of the
+    /// scalar value relative to its scale (n and ṅ within a few µm, µm/s).
     #[wasm_bindgen_test(unsupported = test)]
-    fn lanes_match_the_scalar_kinematics_bit_for_bit() {
+    fn lanes_match_the_scalar_kinematics_to_f32_precision() {
         let track = shipped::shipped("banked_oval").unwrap().unwrap();
         let vehicle = Vehicle::ego_preset();
         let reference = ReferenceLine::for_track(&track, &vehicle).unwrap();
         let mut rng = Rng::new(3);
-        for _ in 0..20 {
+        let mut worst: f64 = 0.0;
+        for _ in 0..200 {
             let s0 = rng.uniform(0.0, reference.length());
             let lon =
                 Polynomial::quartic(s0, rng.uniform(20.0, 80.0), rng.uniform(-10.0, 5.0), 50.0, 0.0, 3.0);
@@ -231,12 +231,15 @@ mod tests {
                     )
                 })
                 .collect();
-            let lanes = kinematics(&st, &Coefficients::new(&lat).eval(st.t), &vehicle);
+            let state_lanes = Coefficients::new(&lat).eval(st.t as F);
+            let lanes = kinematics(&st.lanes, &state_lanes, &vehicle);
             for (i, p) in lat.iter().enumerate() {
                 let state = p.eval(st.t);
-                assert_eq!(Coefficients::new(&lat).eval(st.t).map(|l| l[i]), state);
                 let k = scalar_kinematics(&st, state, &vehicle).unwrap();
                 let got = [
+                    state_lanes[0][i],
+                    state_lanes[1][i],
+                    state_lanes[2][i],
                     lanes.v[i],
                     lanes.sin_chi[i],
                     lanes.cos_chi[i],
@@ -245,9 +248,28 @@ mod tests {
                     lanes.ay[i],
                     lanes.load[i],
                 ];
-                let want = [k.v, k.chi[0], k.chi[1], k.kappa, k.apparent.ax, k.apparent.ay, k.apparent.load];
-                assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "lane {i}: {got:?} vs {want:?}");
+                let want = [
+                    state[0],
+                    state[1],
+                    state[2],
+                    k.v,
+                    k.chi[0],
+                    k.chi[1],
+                    k.kappa,
+                    k.apparent.ax,
+                    k.apparent.ay,
+                    k.apparent.load,
+                ];
+                // Scales: m, m/s, m/s², m/s, 1, 1, 1/m (a 100 m radius), m/s² (three times).
+                let scale = [10.0, 10.0, 10.0, 80.0, 1.0, 1.0, 0.01, 10.0, 10.0, 1.0];
+                for j in 0..got.len() {
+                    let error = (f64::from(got[j]) - want[j]).abs() / scale[j];
+                    assert!(error < 2e-5, "lane {i}, quantity {j}: {} vs {}", got[j], want[j]);
+                    worst = worst.max(error);
+                }
             }
         }
+        // And not exactly the f64 values: the lanes do compute in f32.
+        assert!(worst > 1e-9, "worst relative error {worst:e}");
     }
 }
