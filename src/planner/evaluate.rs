@@ -185,8 +185,6 @@ pub struct Station {
     pub(super) trig: crate::track::AttitudeTrig,
     /// Road-frame rates along the reference.
     pub(super) rates: crate::track::RoadRates,
-    /// 1/ṡ and 1/ṡ², s/m and s²/m² (infinite or meaningless for ṡ ≤ 0, which fails first).
-    pub(super) inv_s_dot: [f64; 2],
     /// What the f32 lanes of the planner's group loop read.
     pub(super) lanes: StationLanes,
 }
@@ -235,7 +233,6 @@ impl Station {
             rates,
             road,
             trig,
-            inv_s_dot: [1.0 / s_dot, 1.0 / (s_dot * s_dot)],
         }
     }
 }
@@ -303,7 +300,8 @@ pub(super) fn kinematics_unchecked(station: &Station, lat: [f64; 3], vehicle: &V
     let [n, n_dot, n_ddot] = lat;
     let [_, s_dot, s_ddot] = station.lon;
     let [kappa, dkappa] = station.kappa;
-    let [inv_s_dot, inv_s_dot2] = station.inv_s_dot;
+    // Here, not in the station: the planner's lanes have their own (f32) reciprocals.
+    let (inv_s_dot, inv_s_dot2) = (1.0 / s_dot, 1.0 / (s_dot * s_dot));
     let q = 1.0 - kappa * n;
     let n1 = n_dot * inv_s_dot;
     let n2 = (n_ddot - n1 * s_ddot) * inv_s_dot2;

@@ -353,7 +353,7 @@ fn evaluate_portable(
         });
         for (k, &t) in times.iter().enumerate() {
             // Failed lanes only need n for their points; once all have failed, so does the chunk.
-            if acc.alive.iter().all(|&a| a == 0) {
+            if !lanes::any(|i| acc.alive[i] != 0) {
                 if prune.is_some() {
                     break;
                 }
@@ -499,7 +499,7 @@ fn velocity_integral(
     let mut live: [bool; LANES] = lanes::each(|i| i < lanes_of.len());
     for k in 0..inputs.times.len() {
         live = within(live, &sum);
-        if !live.contains(&true) {
+        if !lanes::any(|i| live[i]) {
             break;
         }
         prepare_to(ws, inputs, group, k);
@@ -656,7 +656,7 @@ fn point(
             sum[i] += keep(cost[i], live[i]);
         }
     }
-    if !(0..LANES).any(|i| (acc.alive[i] != 0) & (code[i] != 0)) {
+    if !lanes::any(|i| (acc.alive[i] != 0) & (code[i] != 0)) {
         return;
     }
     for ((alive, failure), &code) in acc.alive.iter_mut().zip(&mut acc.failure).zip(&code) {

@@ -37,6 +37,13 @@ pub fn each<T: Copy + Default>(f: impl Fn(usize) -> T) -> [T; LANES] {
     out
 }
 
+/// Whether `f(i)` holds for any lane i, testing every lane (no early exit), so the tests
+/// vectorise into one compare and mask test instead of a chain of scalar compares and branches.
+#[inline(always)]
+pub fn any(f: impl Fn(usize) -> bool) -> bool {
+    (0..LANES).fold(false, |found, i| found | f(i))
+}
+
 /// The larger of `a` and `b` (`b` if either is NaN) as a compare and a select, which vectorise
 /// on every target (on wasm32 `f32::max` is a call).
 #[inline(always)]

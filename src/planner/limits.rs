@@ -158,7 +158,7 @@ impl Limits {
     pub fn exceeds_engine_lanes(&self, v: &Lanes, ax: &Lanes) -> [bool; LANES] {
         let floor = self.lanes.engine_floor;
         let mut out = [false; LANES];
-        if ax.iter().any(|&a| a > floor) {
+        if lanes::any(|i| ax[i] > floor) {
             let table = self.engine.at_lanes(v);
             for i in 0..LANES {
                 out[i] = ax[i] > floor && ax[i] > table[i];

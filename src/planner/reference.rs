@@ -112,7 +112,9 @@ impl ReferenceLine {
         let n = self.table.len();
         let i = (u as usize).min(n - 1);
         let f = u - i as f64;
-        let (a, b) = (&self.table[i], &self.table[(i + 1) % n]);
+        // The next row, wrapping at the end without an integer division.
+        let next = if i + 1 == n { 0 } else { i + 1 };
+        let (a, b) = (&self.table[i], &self.table[next]);
         let mix = |x: f64, y: f64| x + (y - x) * f;
         RoadPoint {
             w_left: mix(a.w_left, b.w_left),
