@@ -8,8 +8,8 @@
 //!
 //! Within a station the candidates are lanes of fixed-size arrays ([`super::lanes`]): every
 //! stage is a straight loop over [`LANES`] lanes that vectorises, the checks become per-lane codes
-//! after the arithmetic, and failed lanes stop accumulating. Measured: about 1.85x faster in
-//! Node wasm (simd128), unchanged natively, where the scalar loop already overlapped well.
+//! after the arithmetic, and failed lanes stop accumulating. The lanes compute in f32 (see
+//! [`super::lanes`] for why that is enough); the stations and the totals stay f64.
 
 use super::evaluate::{self, CostScales, Station, StationLanes, TRACK_LIMIT_SLACK_M, TermCosts};
 use super::lane_exp;
@@ -228,11 +228,11 @@ pub struct Prune<'a> {
 /// Evaluates every candidate of `group` and appends it to `out`, using `ws` for scratch; with
 /// `prune`, lanes whose cost so far exceeds its bound stop early and are marked skipped.
 ///
-/// On x86_64 processors with AVX-512F or AVX2 the same code is compiled again for 8- or 4-wide
-/// f64 and chosen at run time (the binary still runs on any x86_64). Rust never contracts a
+/// On x86_64 processors with AVX-512F or AVX2 the same code is compiled again for 16- or 8-wide
+/// f32 and chosen at run time (the binary still runs on any x86_64). Rust never contracts a
 /// multiply and an add into an FMA on its own, whatever the enabled features, so every version
 /// does the same IEEE operations and gives bit-identical results (wasm32 and other targets use
-/// the portable one; the golden digests, made on an AVX2 machine, hold on AVX-512 too).
+/// the portable one; the golden digests hold natively and in Node, which runs that one).
 pub fn evaluate(
     ws: &mut Workspace,
     inputs: &PlanInputs,
