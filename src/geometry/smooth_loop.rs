@@ -141,13 +141,7 @@ impl SmoothLoop {
 
     /// Full geometry at arc length `s`.
     pub fn at(&self, s: f64) -> LinePoint {
-        // x and y share their knots (from 0, period = length), so one remainder and one lookup
-        // serve both and the wrapped s: the same operations as three separate ones.
-        let (i, a, wrapped) = self.x.locate_wrapped(s);
-        let (px, py) = (self.x.eval_in(i, a), self.y.eval_in(i, a));
-        let d1 = DVec2::new(px.d1, py.d1);
-        let d2 = DVec2::new(px.d2, py.d2);
-        let d3 = DVec2::new(px.d3, py.d3);
+        let Derivatives { wrapped, pos, d1, d2, d3 } = self.derivatives(s);
         let speed2 = d1.length_squared();
         // f64::sqrt is exactly rounded as libm's, but one instruction on wasm32, where libm's
         // is a software routine.
@@ -158,18 +152,14 @@ impl SmoothLoop {
             - 3.0 * cross * d1.dot(d2) / (speed2 * speed2 * speed))
             / speed;
         let tangent = d1 / speed;
-        LinePoint { s: wrapped, pos: DVec2::new(px.value, py.value), tangent, kappa, dkappa }
+        LinePoint { s: wrapped, pos, tangent, kappa, dkappa }
     }
 
     /// [`SmoothLoop::at`] with one division and one square root instead of six divisions, for
     /// the planner, which evaluates thousands of points per cycle (divisions were most of this
     /// function's time there). The values agree with `at` to a few ulp, not to the bit.
     pub fn at_fast(&self, s: f64) -> LinePoint {
-        let (i, a, wrapped) = self.x.locate_wrapped(s);
-        let (px, py) = (self.x.eval_in(i, a), self.y.eval_in(i, a));
-        let d1 = DVec2::new(px.d1, py.d1);
-        let d2 = DVec2::new(px.d2, py.d2);
-        let d3 = DVec2::new(px.d3, py.d3);
+        let Derivatives { wrapped, pos, d1, d2, d3 } = self.derivatives(s);
         let inv_speed = 1.0 / d1.length_squared().sqrt();
         let inv_speed2 = inv_speed * inv_speed;
         let inv_speed3 = inv_speed2 * inv_speed;
@@ -177,8 +167,23 @@ impl SmoothLoop {
         let kappa = cross * inv_speed3;
         let dkappa =
             (d1.perp_dot(d3) * inv_speed3 - 3.0 * cross * d1.dot(d2) * inv_speed3 * inv_speed2) * inv_speed;
-        let tangent = d1 * inv_speed;
-        LinePoint { s: wrapped, pos: DVec2::new(px.value, py.value), tangent, kappa, dkappa }
+        LinePoint { s: wrapped, pos, tangent: d1 * inv_speed, kappa, dkappa }
+    }
+
+    /// The wrapped `s`, the position and the first three derivatives by the spline parameter at
+    /// arc length `s`. x and y share their knots (from 0, period = length), so one remainder and
+    /// one lookup serve both and the wrapped s: the same operations as three separate ones.
+    #[inline(always)]
+    fn derivatives(&self, s: f64) -> Derivatives {
+        let (i, a, wrapped) = self.x.locate_wrapped(s);
+        let (px, py) = (self.x.eval_in(i, a), self.y.eval_in(i, a));
+        Derivatives {
+            wrapped,
+            pos: DVec2::new(px.value, py.value),
+            d1: DVec2::new(px.d1, py.d1),
+            d2: DVec2::new(px.d2, py.d2),
+            d3: DVec2::new(px.d3, py.d3),
+        }
     }
 
     /// Cartesian position of Frenet `(s, n)`, m.
@@ -258,6 +263,18 @@ fn invert_arc_length(
         }
     }
     t
+}
+
+/// What [`SmoothLoop::at`] and [`SmoothLoop::at_fast`] are computed from.
+struct Derivatives {
+    /// Arc length wrapped into the lap, m.
+    wrapped: f64,
+    /// Position, m.
+    pos: DVec2,
+    /// First, second and third derivatives of the position.
+    d1: DVec2,
+    d2: DVec2,
+    d3: DVec2,
 }
 
 #[cfg(test)]
