@@ -336,8 +336,7 @@ fn evaluate_portable(
         ws.speed_pass[0] += lanes;
         ws.speed_pass[1] += lanes - order.len();
         let known = |j: usize| {
-            let terms = [ws.raceline[j], ws.velocity[j], 0.0, 0.0, 0.0].map(f64::from);
-            TermCosts::weighted_array(terms, p.weights.as_array())
+            weighted_lane_terms([ws.raceline[j], ws.velocity[j], 0.0, 0.0, 0.0], p.weights.as_array())
         };
         order.sort_by(|&a, &b| known(a).total_cmp(&known(b)));
     }
@@ -357,10 +356,7 @@ fn evaluate_portable(
                 if prune.is_some() {
                     break;
                 }
-                let n = coeffs.value(t as F);
-                for (i, &n) in n.iter().enumerate() {
-                    ws.n[i * points + k] = n;
-                }
+                store_offsets(&mut ws.n, points, k, &coeffs.value(t as F));
                 continue;
             }
             if prune.is_some() {
@@ -368,9 +364,7 @@ fn evaluate_portable(
             }
             let (st, sh) = (&ws.stations[k], &ws.shared[k]);
             let lat = coeffs.eval(st.t);
-            for (i, &n) in lat[0].iter().enumerate() {
-                ws.n[i * points + k] = n;
-            }
+            store_offsets(&mut ws.n, points, k, &lat[0]);
             let near = &ws.opponents[k * count..(k + 1) * count];
             point(st, sh, k, &lat, vehicle, &ws.limits, near, scales, &mut acc);
             if let (Some(p), Some(known)) = (prune, &known) {
@@ -442,14 +436,12 @@ impl Accumulator {
         for (i, (alive, skipped)) in self.alive.iter_mut().zip(skipped).enumerate() {
             // Without the speed-only pass the velocity integral is not known (0): the sum so far
             // serves. Either is at most the lane's final sum, so the larger is the tighter bound.
-            let terms = std::array::from_fn(|j| {
-                f64::from(match j {
-                    0 => known[0][i],
-                    1 => lanes::max(known[1][i], self.terms[1][i]),
-                    _ => self.terms[j][i],
-                })
+            let terms = std::array::from_fn(|j| match j {
+                0 => known[0][i],
+                1 => lanes::max(known[1][i], self.terms[1][i]),
+                _ => self.terms[j][i],
             });
-            if *alive != 0 && TermCosts::weighted_array(terms, w) > prune.bound {
+            if *alive != 0 && weighted_lane_terms(terms, w) > prune.bound {
                 *alive = 0;
                 *skipped = true;
             }
@@ -491,8 +483,7 @@ fn velocity_integral(
     let w = prune.weights.as_array();
     let within = |live: [bool; LANES], sum: &Lanes| -> [bool; LANES] {
         lanes::each(|i| {
-            let terms = [raceline[i], sum[i], 0.0, 0.0, 0.0].map(f64::from);
-            live[i] && TermCosts::weighted_array(terms, w) <= prune.bound
+            live[i] && weighted_lane_terms([raceline[i], sum[i], 0.0, 0.0, 0.0], w) <= prune.bound
         })
     };
     let mut sum = [0.0; LANES];
@@ -664,6 +655,23 @@ fn point(
             *failure = Some(Failure { check: Check::ALL[code as usize - 1], point: k });
             *alive = 0;
         }
+    }
+}
+
+/// Σ wᵢ·Cᵢ of the lane terms `terms` (f32, in [`TermCosts`] order) widened to f64, exactly as
+/// the candidates' final terms are widened and weighted: the bounds the pruning tests and the
+/// totals it is tested against must agree to the bit.
+#[inline(always)]
+fn weighted_lane_terms(terms: [F; 5], w: [f64; 5]) -> f64 {
+    TermCosts::weighted_array(terms.map(f64::from), w)
+}
+
+/// Writes the offsets `n` of every lane at station `k` into the lane-major buffer `into`
+/// (`points` per lane).
+#[inline(always)]
+fn store_offsets(into: &mut [F], points: usize, k: usize, n: &Lanes) {
+    for (i, &n) in n.iter().enumerate() {
+        into[i * points + k] = n;
     }
 }
 
