@@ -18,7 +18,7 @@ const HINT_WINDOW_M: f64 = 60.0;
 const SCAN_STEP_M: f64 = 2.0;
 
 /// Geometry of the line at one arc length.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LinePoint {
     /// Arc length, m, in `[0, length)`.
     pub s: f64,
@@ -159,15 +159,23 @@ impl SmoothLoop {
     /// the planner, which evaluates thousands of points per cycle (divisions were most of this
     /// function's time there). The values agree with `at` to a few ulp, not to the bit.
     pub fn at_fast(&self, s: f64) -> LinePoint {
-        let Derivatives { wrapped, pos, d1, d2, d3 } = self.derivatives(s);
-        let inv_speed = 1.0 / d1.length_squared().sqrt();
-        let inv_speed2 = inv_speed * inv_speed;
-        let inv_speed3 = inv_speed2 * inv_speed;
-        let cross = d1.perp_dot(d2);
-        let kappa = cross * inv_speed3;
-        let dkappa =
-            (d1.perp_dot(d3) * inv_speed3 - 3.0 * cross * d1.dot(d2) * inv_speed3 * inv_speed2) * inv_speed;
-        LinePoint { s: wrapped, pos, tangent: d1 * inv_speed, kappa, dkappa }
+        fast_point(self.derivatives(s))
+    }
+
+    /// [`SmoothLoop::at_fast`] at every arc length of `s` (m) into `out` (as many), to the bit:
+    /// the same operations in two passes (all lookups, then all points), so the divisions of
+    /// neighbouring points overlap instead of each waiting on the one before.
+    pub fn at_fast_many(&self, s: &[f64], out: &mut [LinePoint]) {
+        const BLOCK: usize = 32;
+        for (block, out) in s.chunks(BLOCK).zip(out.chunks_mut(BLOCK)) {
+            let mut located = [(0, 0.0, 0.0); BLOCK];
+            for (l, &s) in located.iter_mut().zip(block) {
+                *l = self.x.locate_wrapped(s);
+            }
+            for (o, &l) in out.iter_mut().zip(&located) {
+                *o = fast_point(self.derivatives_in(l));
+            }
+        }
     }
 
     /// The wrapped `s`, the position and the first three derivatives by the spline parameter at
@@ -175,7 +183,13 @@ impl SmoothLoop {
     /// one lookup serve both and the wrapped s: the same operations as three separate ones.
     #[inline(always)]
     fn derivatives(&self, s: f64) -> Derivatives {
-        let (i, a, wrapped) = self.x.locate_wrapped(s);
+        self.derivatives_in(self.x.locate_wrapped(s))
+    }
+
+    /// [`SmoothLoop::derivatives`] from what `locate_wrapped` gives: the spline interval, the
+    /// offset into it and the wrapped arc length.
+    #[inline(always)]
+    fn derivatives_in(&self, (i, a, wrapped): (usize, f64, f64)) -> Derivatives {
         let (px, py) = (self.x.eval_in(i, a), self.y.eval_in(i, a));
         Derivatives {
             wrapped,
@@ -275,6 +289,18 @@ struct Derivatives {
     d1: DVec2,
     d2: DVec2,
     d3: DVec2,
+}
+
+/// The [`LinePoint`] of `d` with one division and one square root ([`SmoothLoop::at_fast`]).
+#[inline(always)]
+fn fast_point(Derivatives { wrapped, pos, d1, d2, d3 }: Derivatives) -> LinePoint {
+    let inv_speed = 1.0 / d1.length_squared().sqrt();
+    let inv_speed2 = inv_speed * inv_speed;
+    let inv_speed3 = inv_speed2 * inv_speed;
+    let cross = d1.perp_dot(d2);
+    let kappa = cross * inv_speed3;
+    let dkappa = (d1.perp_dot(d3) * inv_speed3 - 3.0 * cross * d1.dot(d2) * inv_speed3 * inv_speed2) * inv_speed;
+    LinePoint { s: wrapped, pos, tangent: d1 * inv_speed, kappa, dkappa }
 }
 
 #[cfg(test)]

@@ -217,9 +217,47 @@ pub(super) struct StationLanes {
 impl Station {
     /// The reference data at time `t` of the longitudinal profile `lon`.
     pub fn new(reference: &ReferenceLine, lon: &super::Polynomial, t: f64) -> Station {
-        let [s, s_dot, s_ddot] = lon.eval(t);
-        let p = reference.line().at_fast(s);
-        let road = reference.road_wrapped(p.s);
+        let state = lon.eval(t);
+        let p = reference.line().at_fast(state[0]);
+        Station::from_parts(reference, t, state, &p, reference.road_wrapped(p.s))
+    }
+
+    /// [`Station::new`] at every time of `times` (s), appended to `out`, to the bit. The same
+    /// operations run in passes over up to 32 stations (profile, line points, road), so the
+    /// divisions and square roots of neighbouring stations overlap: one at a time, each waited
+    /// on the one before, and the stations took a fifth of a plan.
+    pub fn many(reference: &ReferenceLine, lon: &super::Polynomial, times: &[f64], out: &mut Vec<Station>) {
+        const BLOCK: usize = 32;
+        for block in times.chunks(BLOCK) {
+            let count = block.len();
+            let mut states = [[0.0; 3]; BLOCK];
+            let mut s = [0.0; BLOCK];
+            for ((state, s), &t) in states.iter_mut().zip(&mut s).zip(block) {
+                *state = lon.eval(t);
+                *s = state[0];
+            }
+            let mut points = [crate::geometry::LinePoint::default(); BLOCK];
+            reference.line().at_fast_many(&s[..count], &mut points[..count]);
+            let mut roads = [super::RoadPoint::default(); BLOCK];
+            for (road, p) in roads.iter_mut().zip(&points[..count]) {
+                *road = reference.road_wrapped(p.s);
+            }
+            for (k, &t) in block.iter().enumerate() {
+                out.push(Station::from_parts(reference, t, states[k], &points[k], roads[k]));
+            }
+        }
+    }
+
+    /// The station at time `t` (s) with profile state `[s, ṡ, s̈]`, reference point `p` at s and
+    /// road data `road` there.
+    #[inline(always)]
+    fn from_parts(
+        reference: &ReferenceLine,
+        t: f64,
+        [s, s_dot, s_ddot]: [f64; 3],
+        p: &crate::geometry::LinePoint,
+        road: super::RoadPoint,
+    ) -> Station {
         let a = &road.attitude;
         let trig = if reference.is_3d() { a.trig() } else { crate::track::AttitudeTrig::FLAT };
         let rates = a.rates_with(&trig, p.kappa);

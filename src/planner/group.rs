@@ -74,9 +74,11 @@ pub struct Workspace {
     shared: Vec<Shared>,
     /// `opponents[k * count + o]`: opponent o at station k.
     opponents: Vec<Opponent>,
-    /// `n[i * points + k]`: the lateral offset of lane i of the current chunk at station k, m
-    /// (lane-major, so writing a candidate's points reads it in order).
+    /// `n[k * LANES + i]`: the lateral offset of lane i of the current chunk at station k, m
+    /// (point-major, so each point's offsets are stored as one vector).
     n: Vec<F>,
+    /// The stations being prepared, before their lanes' part moves into `stations`.
+    batch: Vec<Station>,
     /// `frame[k]`: the reference point and left normal at station k, m (x, y, normal x, normal
     /// y), apart from the stations so the points are written from contiguous arrays.
     frame: Vec<[f64; 4]>,
@@ -107,6 +109,7 @@ impl Workspace {
             shared: Vec::new(),
             opponents: Vec::new(),
             n: Vec::new(),
+            batch: Vec::new(),
             frame: Vec::new(),
             start_excess: 0.0,
             limits: Limits::new(vehicle),
@@ -161,9 +164,14 @@ fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) 
     let horizon = times[times.len() - 1];
     let lap = reference.length();
     let clearance = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M;
-    while ws.stations.len() <= k {
-        let k = ws.stations.len();
-        let st = Station::new(reference, &group.lon, times[k]);
+    let from = ws.stations.len();
+    if from > k {
+        return;
+    }
+    let mut batch = std::mem::take(&mut ws.batch);
+    batch.clear();
+    Station::many(reference, &group.lon, &times[from..=k], &mut batch);
+    for (k, st) in (from..).zip(&batch) {
         if k == 0 {
             ws.start_excess = group
                 .lat
@@ -213,6 +221,7 @@ fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) 
         ws.frame.push([st.pos.x, st.pos.y, st.normal.x, st.normal.y]);
         ws.stations.push(st.lanes);
     }
+    ws.batch = batch;
 }
 
 /// Branch and bound for [`super::Detail::Choice`]: a lane stops once its weighted cost so far
@@ -356,7 +365,7 @@ fn evaluate_portable(
                 if prune.is_some() {
                     break;
                 }
-                store_offsets(&mut ws.n, points, k, &coeffs.value(t as F));
+                store_offsets(&mut ws.n, k, &coeffs.value(t as F));
                 continue;
             }
             if prune.is_some() {
@@ -364,7 +373,7 @@ fn evaluate_portable(
             }
             let (st, sh) = (&ws.stations[k], &ws.shared[k]);
             let lat = coeffs.eval(st.t);
-            store_offsets(&mut ws.n, points, k, &lat[0]);
+            store_offsets(&mut ws.n, k, &lat[0]);
             let near = &ws.opponents[k * count..(k + 1) * count];
             point(st, sh, k, &lat, vehicle, &ws.limits, near, scales, &mut acc);
             if let (Some(p), Some(known)) = (prune, &known) {
@@ -377,8 +386,8 @@ fn evaluate_portable(
             let c = first + j;
             if prune.is_none() || acc.alive[i] != 0 {
                 let at = first_point + j * points;
-                let lane = ws.frame.iter().zip(&ws.n[i * points..(i + 1) * points]);
-                for ((x, y), (&[px, py, nx, ny], &n)) in
+                let lane = ws.frame.iter().zip(ws.n.chunks_exact(LANES).map(|at_k| at_k[i]));
+                for ((x, y), (&[px, py, nx, ny], n)) in
                     out.x[at..at + points].iter_mut().zip(&mut out.y[at..at + points]).zip(lane)
                 {
                     let n = f64::from(n);
@@ -666,13 +675,12 @@ fn weighted_lane_terms(terms: [F; 5], w: [f64; 5]) -> f64 {
     TermCosts::weighted_array(terms.map(f64::from), w)
 }
 
-/// Writes the offsets `n` of every lane at station `k` into the lane-major buffer `into`
-/// (`points` per lane).
+/// Writes the offsets `n` of every lane at station `k` into the point-major buffer `into`
+/// ([`LANES`] per point): one vector store, where a lane-major buffer took a scalar store per
+/// lane; the points are drawn lane by lane afterwards, once per chunk.
 #[inline(always)]
-fn store_offsets(into: &mut [F], points: usize, k: usize, n: &Lanes) {
-    for (i, &n) in n.iter().enumerate() {
-        into[i * points + k] = n;
-    }
+fn store_offsets(into: &mut [F], k: usize, n: &Lanes) {
+    into[k * LANES..(k + 1) * LANES].copy_from_slice(n);
 }
 
 /// `x` where `mask` is all ones, +0 where it is 0: a select written as a bitwise and, which

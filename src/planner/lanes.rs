@@ -51,6 +51,13 @@ pub fn max(a: F, b: F) -> F {
     if a > b { a } else { b }
 }
 
+/// `a` where `mask` is all ones, `b` where it is 0 (no other masks), as bitwise operations:
+/// LLVM vectorises them on every target, where a plain `if` can stay a scalar branch per lane.
+#[inline(always)]
+pub fn select(mask: u32, a: F, b: F) -> F {
+    F::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
+}
+
 /// Up to [`LANES`] lateral polynomials, coefficient-major, so one coefficient of every lane
 /// sits in one array.
 pub struct Coefficients {

@@ -46,10 +46,12 @@ impl Table {
         let (mut x0, mut y0, mut slope) = ([rx; LANES], [ry; LANES], [rs; LANES]);
         for r in &rows[1..] {
             for i in 0..LANES {
-                let take = r[0] <= x[i];
-                x0[i] = if take { r[0] } else { x0[i] };
-                y0[i] = if take { r[1] } else { y0[i] };
-                slope[i] = if take { r[2] } else { slope[i] };
+                // A mask and bitwise selects: written as `if`, the AVX2 copy compared and
+                // branched lane by lane (a fifth of the cycle).
+                let take = 0u32.wrapping_sub(u32::from(r[0] <= x[i]));
+                x0[i] = lanes::select(take, r[0], x0[i]);
+                y0[i] = lanes::select(take, r[1], y0[i]);
+                slope[i] = lanes::select(take, r[2], slope[i]);
             }
         }
         lanes::each(|i| y0[i] + slope[i] * (x[i] - x0[i]))
@@ -161,7 +163,7 @@ impl Limits {
         if lanes::any(|i| ax[i] > floor) {
             let table = self.engine.at_lanes(v);
             for i in 0..LANES {
-                out[i] = ax[i] > floor && ax[i] > table[i];
+                out[i] = (ax[i] > floor) & (ax[i] > table[i]);
             }
         }
         out
