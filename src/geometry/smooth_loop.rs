@@ -299,7 +299,8 @@ fn fast_point(Derivatives { wrapped, pos, d1, d2, d3 }: Derivatives) -> LinePoin
     let inv_speed3 = inv_speed2 * inv_speed;
     let cross = d1.perp_dot(d2);
     let kappa = cross * inv_speed3;
-    let dkappa = (d1.perp_dot(d3) * inv_speed3 - 3.0 * cross * d1.dot(d2) * inv_speed3 * inv_speed2) * inv_speed;
+    let dkappa =
+        (d1.perp_dot(d3) * inv_speed3 - 3.0 * cross * d1.dot(d2) * inv_speed3 * inv_speed2) * inv_speed;
     LinePoint { s: wrapped, pos, tangent: d1 * inv_speed, kappa, dkappa }
 }
 

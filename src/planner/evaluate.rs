@@ -222,13 +222,19 @@ impl Station {
         Station::from_parts(reference, t, state, &p, reference.road_wrapped(p.s))
     }
 
-    /// [`Station::new`] at every time of `times` (s), appended to `out`, to the bit. The same
-    /// operations run in passes over up to 32 stations (profile, line points, road), so the
-    /// divisions and square roots of neighbouring stations overlap: one at a time, each waited
-    /// on the one before, and the stations took a fifth of a plan.
-    pub fn many(reference: &ReferenceLine, lon: &super::Polynomial, times: &[f64], out: &mut Vec<Station>) {
+    /// [`Station::new`] at every time of `times` (s), to the bit, handed to `each` with its
+    /// index in `times`. The same operations run in passes over up to 32 stations (profile,
+    /// line points, road), so the divisions and square roots of neighbouring stations overlap:
+    /// made one at a time, each waited on the one before.
+    #[inline(always)]
+    pub fn many(
+        reference: &ReferenceLine,
+        lon: &super::Polynomial,
+        times: &[f64],
+        mut each: impl FnMut(usize, &Station),
+    ) {
         const BLOCK: usize = 32;
-        for block in times.chunks(BLOCK) {
+        for (b, block) in times.chunks(BLOCK).enumerate() {
             let count = block.len();
             let mut states = [[0.0; 3]; BLOCK];
             let mut s = [0.0; BLOCK];
@@ -243,7 +249,7 @@ impl Station {
                 *road = reference.road_wrapped(p.s);
             }
             for (k, &t) in block.iter().enumerate() {
-                out.push(Station::from_parts(reference, t, states[k], &points[k], roads[k]));
+                each(b * BLOCK + k, &Station::from_parts(reference, t, states[k], &points[k], roads[k]));
             }
         }
     }
@@ -429,7 +435,18 @@ pub(super) fn track_excess(n: f64, road: &super::RoadPoint, clearance: f64) -> f
 /// the horizon `horizon` (s). Without it every candidate would fail at point 0 and the car could
 /// never steer back.
 pub fn recovery_band(start_excess: f64, t: f64, horizon: f64) -> f64 {
-    (start_excess * (1.0 - t / horizon)).max(0.0)
+    recovery_band_with(start_excess, recovery_ramp(t, horizon))
+}
+
+/// The share of a start's excess over the clearance still allowed at time `t` of the horizon
+/// `horizon` (s): 1 at the start, 0 at the end.
+pub(super) fn recovery_ramp(t: f64, horizon: f64) -> f64 {
+    1.0 - t / horizon
+}
+
+/// [`recovery_band`] from the start's excess (m) and the point's [`recovery_ramp`], m.
+pub(super) fn recovery_band_with(start_excess: f64, ramp: f64) -> f64 {
+    (start_excess * ramp).max(0.0)
 }
 
 /// Tyre utilisation of the point's apparent accelerations (1 = on the gg limit).

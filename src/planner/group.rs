@@ -66,6 +66,20 @@ struct Shared {
     inv_soon2: F,
 }
 
+/// The parts of a point's [`Shared`] and [`Opponent`] values that depend only on its time.
+struct PointConstants {
+    /// See [`evaluate::recovery_ramp`].
+    recovery_ramp: f64,
+    /// The proximity Gaussian's fade over the horizon, k_f·(t/T)² (exponent, dimensionless).
+    fade: f64,
+    /// See [`Shared::weight`], s.
+    weight: F,
+    /// See [`Shared::raceline_weight`], s.
+    raceline_weight: F,
+    /// See [`Shared::inv_soon2`], 1/s².
+    inv_soon2: F,
+}
+
 /// Scratch buffers for evaluating groups, allocated once per plan and reused by every group.
 pub struct Workspace {
     /// The stations' values the lanes read (the rest of each [`Station`] is not kept: copying
@@ -77,8 +91,8 @@ pub struct Workspace {
     /// `n[k * LANES + i]`: the lateral offset of lane i of the current chunk at station k, m
     /// (point-major, so each point's offsets are stored as one vector).
     n: Vec<F>,
-    /// The stations being prepared, before their lanes' part moves into `stations`.
-    batch: Vec<Station>,
+    /// Per point of the plan's times, filled by its first group (a workspace serves one plan).
+    point_constants: Vec<PointConstants>,
     /// `frame[k]`: the reference point and left normal at station k, m (x, y, normal x, normal
     /// y), apart from the stations so the points are written from contiguous arrays.
     frame: Vec<[f64; 4]>,
@@ -109,7 +123,7 @@ impl Workspace {
             shared: Vec::new(),
             opponents: Vec::new(),
             n: Vec::new(),
-            batch: Vec::new(),
+            point_constants: Vec::new(),
             frame: Vec::new(),
             start_excess: 0.0,
             limits: Limits::new(vehicle),
@@ -161,37 +175,36 @@ fn begin(ws: &mut Workspace) {
 /// group whose lanes all stop early never looks up the reference line beyond that point.
 fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) {
     let PlanInputs { reference, vehicle, times, opponents, scales } = *inputs;
-    let horizon = times[times.len() - 1];
     let lap = reference.length();
     let clearance = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M;
     let from = ws.stations.len();
     if from > k {
         return;
     }
-    let mut batch = std::mem::take(&mut ws.batch);
-    batch.clear();
-    Station::many(reference, &group.lon, &times[from..=k], &mut batch);
-    for (k, st) in (from..).zip(&batch) {
+    if ws.point_constants.is_empty() {
+        ws.point_constants = point_constants(times, scales);
+    }
+    Station::many(reference, &group.lon, &times[from..=k], |i, st| {
+        let k = from + i;
         if k == 0 {
             ws.start_excess = group
                 .lat
                 .first()
                 .map_or(0.0, |lat| evaluate::track_excess(lat.eval(0.0)[0], &st.road, clearance));
         }
-        let recovery = evaluate::recovery_band(ws.start_excess, st.t, horizon);
+        let c = &ws.point_constants[k];
+        let recovery = evaluate::recovery_band_with(ws.start_excess, c.recovery_ramp);
         let band = vehicle.clearance_m() - TRACK_LIMIT_SLACK_M - recovery;
-        let soon = st.t.max(0.1);
         ws.shared.push(Shared {
             recovery: recovery as F,
             left: (st.road.w_left - clearance) as F,
             right: (clearance - st.road.w_right) as F,
             hi: (st.road.w_left - band) as F,
             lo: (band - st.road.w_right) as F,
-            weight: trapezoid_weight(k, times) as F,
-            raceline_weight: raceline_weight(k, times, scales.raceline_scale),
-            inv_soon2: (1.0 / (soon * soon)) as F,
+            weight: c.weight,
+            raceline_weight: c.raceline_weight,
+            inv_soon2: c.inv_soon2,
         });
-        let fade = scales.proximity_fade * (st.t / horizon) * (st.t / horizon);
         if ws.pinch.len() == k * opponents.len() {
             ws.pinch.extend(opponents.iter().map(|opp| {
                 let (left, right) = evaluate::pinch_room(
@@ -211,7 +224,7 @@ fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) 
             let gap = scales.proximity_gap(ds, st.lon[1]);
             Opponent {
                 pinch: ws.pinch[k * opponents.len() + o],
-                log_gaussian: (-scales.proximity_ks * gap * gap - fade) as F,
+                log_gaussian: (-scales.proximity_ks * gap * gap - c.fade) as F,
                 overlaps_s: ds.abs() < reach_s,
                 n: opp.n[k] as F,
                 v: opp.v[k] as F,
@@ -220,8 +233,26 @@ fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) 
         }));
         ws.frame.push([st.pos.x, st.pos.y, st.normal.x, st.normal.y]);
         ws.stations.push(st.lanes);
-    }
-    ws.batch = batch;
+    });
+}
+
+/// What the point at each of `times` contributes whatever the group: the same values
+/// `prepare_to` used to compute per station, once per plan.
+fn point_constants(times: &[f64], scales: &CostScales) -> Vec<PointConstants> {
+    let horizon = times[times.len() - 1];
+    (0..times.len())
+        .map(|k| {
+            let t = times[k];
+            let soon = t.max(0.1);
+            PointConstants {
+                recovery_ramp: evaluate::recovery_ramp(t, horizon),
+                fade: scales.proximity_fade * (t / horizon) * (t / horizon),
+                weight: trapezoid_weight(k, times) as F,
+                raceline_weight: raceline_weight(k, times, scales.raceline_scale),
+                inv_soon2: (1.0 / (soon * soon)) as F,
+            }
+        })
+        .collect()
 }
 
 /// Branch and bound for [`super::Detail::Choice`]: a lane stops once its weighted cost so far
