@@ -172,6 +172,9 @@ const CASES: &[Case] = &[
     case(&["train", "--out", "{tmp}/p.safetensors", "--steps", "-5"], &["--steps", "-5"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--envs", "0"], &["--envs", "0"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--threads", "0"], &["--threads", "0"]),
+    case(&["train", "--out", "{tmp}/p.safetensors", "--episode-steps", "0"], &["--episode-steps", "0"]),
+    case(&["train", "--out", "{tmp}/p.safetensors", "--episode-steps", "long"], &["--episode-steps", "long"]),
+    case(&["train", "--out", "{tmp}/p.safetensors", "--respawn", "yes"], &["yes"]),
     case(&["train", "--steps", "10"], &["--out"]),
     // raceline
     case(&["raceline", "--track", "{tmp}/missing.csv", "--out", "{tmp}/r.json"], &["--track", "missing.csv"]),

@@ -279,3 +279,46 @@ fn a_running_world_hands_its_weights_to_a_selector_and_takes_them_back() {
     world.step();
     assert_eq!((world.selection, world.ego().weights), (None, WeightSet::NR));
 }
+
+#[wasm_bindgen_test(unsupported = test)]
+fn with_respawn_the_next_opponent_is_a_new_encounter_rewarded_on_its_own() {
+    let config = RaceEnvConfig { respawn: true, max_steps: 400, ..RaceEnvConfig::default() };
+    let mut env = RaceEnv::new(vec![setup("oval")], config).unwrap();
+    let slow = OpponentStart { kind: OpponentKind::Reactive, gap_m: 30.0, n_m: 2.5, v_mps: Some(25.0) };
+    let ego = EgoStart { s_m: 0.0, n_m: 0.0, v_mps: None };
+    let mut sc = scenario("oval", Mode::Nr, ego, vec![slow]);
+    sc.respawn = true;
+    sc.distance_m = Some(2000.0);
+    env.reset_to(0, &sc).unwrap();
+    let first = env.world().unwrap().cars[1].id;
+    let mut swap = None;
+    for k in 0..400 {
+        let t = env.step(2);
+        assert!(!t.terminated, "step {k}: {:?}", t.info);
+        let world = env.world().unwrap();
+        let spawned = world.events.iter().any(|e| matches!(e.kind, overtake::sim::EventKind::Spawn { .. }));
+        if spawned {
+            swap = Some((k, t, env.last_terms));
+            break;
+        }
+    }
+    let (k, t, terms) = swap.expect("the ego got 100 m past the first opponent");
+    let world = env.world().unwrap();
+    assert_ne!(world.cars[1].id, first, "a new car replaced the first");
+    // The first overtake was rewarded once; the swap's step pays no gap term (the car it was
+    // measured against is gone) and keeps the episode a success.
+    assert_eq!(env.overtakes(), 1, "at step {k}");
+    assert_eq!(terms.gap, 0.0, "{terms:?}");
+    assert!(t.info.success && !t.truncated, "{:?}", t.info);
+    // From the next step the gap to the new car counts: it spawns 30–80 m ahead, inside the
+    // 50 m zone or entering it as the ego closes.
+    let mut gap_paid = false;
+    for _ in 0..40 {
+        let t = env.step(0);
+        gap_paid |= env.last_terms.gap != 0.0;
+        if t.terminated || t.truncated {
+            break;
+        }
+    }
+    assert!(gap_paid, "the new opponent's gap never counted");
+}

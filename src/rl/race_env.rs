@@ -1,7 +1,8 @@
 //! The racing environment over the World: each step the agent picks a weight set from the
 //! library, the ego plans its 0.35 s step with it, and every car advances.
 //!
-//! An episode is one opponent ahead of the ego, drawn from the seed: a track of the training
+//! An episode is one opponent ahead of the ego (replaced by a new one once passed, with
+//! [`RaceEnvConfig::respawn`]), drawn from the seed: a track of the training
 //! set, the opponent's kind (non-reactive or reactive, half each), the ego's start anywhere on
 //! the lap, the gap (20–80 m) and lateral offset (±2 m) as in the evaluation campaign. The
 //! overtake succeeds once the ego is 15 m ahead of the opponent (rewarded then, once; the episode
@@ -44,11 +45,19 @@ pub struct RaceEnvConfig {
     pub reward: RewardConfig,
     /// Steps before truncation (0.35 s each).
     pub max_steps: usize,
+    /// Replace an opponent the ego is 100 m ahead of with a new one ahead, as the evaluation's
+    /// scenarios do, so one episode holds several encounters; each overtake is rewarded.
+    pub respawn: bool,
 }
 
 impl Default for RaceEnvConfig {
     fn default() -> RaceEnvConfig {
-        RaceEnvConfig { library: paper_library(), reward: RewardConfig::default(), max_steps: 150 }
+        RaceEnvConfig {
+            library: paper_library(),
+            reward: RewardConfig::default(),
+            max_steps: 150,
+            respawn: false,
+        }
     }
 }
 
@@ -60,8 +69,10 @@ pub struct RaceEnv {
     before: Snapshot,
     opponent: Option<u32>,
     steps: usize,
-    /// The overtake has been rewarded this episode.
+    /// The current opponent's overtake has been rewarded.
     passed: bool,
+    /// Overtakes rewarded this episode.
+    overtakes: usize,
     /// The last step's reward terms (for logs and tests).
     pub last_terms: RewardTerms,
 }
@@ -83,8 +94,14 @@ impl RaceEnv {
             opponent: None,
             steps: 0,
             passed: false,
+            overtakes: 0,
             last_terms: RewardTerms::default(),
         })
+    }
+
+    /// Overtakes rewarded in this episode so far.
+    pub fn overtakes(&self) -> usize {
+        self.overtakes
     }
 
     /// The current world (after a reset).
@@ -107,6 +124,7 @@ impl RaceEnv {
         self.before = snapshot(&world, self.opponent);
         self.steps = 0;
         self.passed = false;
+        self.overtakes = 0;
         let obs = observe(&world);
         self.world = Some(world);
         obs
@@ -119,7 +137,7 @@ impl RaceEnv {
         let kind = if rng.next_f64() < 0.5 { OpponentKind::Raceline } else { OpponentKind::Reactive };
         let s = rng.uniform(0.0, setup.ego_reference.length());
         let mut scenario = scenario_at(setup, s, kind, Mode::Nr, &mut rng);
-        scenario.respawn = false;
+        scenario.respawn = self.config.respawn;
         // A drawn start lies within the room by construction, so this cannot fail for a
         // validated track; fall back to the start line if it ever does.
         World::driven(Arc::clone(setup), &scenario).unwrap_or_else(|_| {
@@ -172,7 +190,16 @@ impl Env for RaceEnv {
         self.steps += 1;
         let outcome = self.outcome(&world, events_before);
         self.passed |= outcome == Outcome::Success;
+        self.overtakes += usize::from(outcome == Outcome::Success);
         let terms = reward(&self.config.reward, &self.before, &world, fallback, outcome);
+        // A respawn replaces the opponent (new id) only once the ego is 100 m past it, long
+        // after its overtake was rewarded: the new one is the next encounter, to be rewarded
+        // on its own. The step of the swap pays no gap term (the old car is gone).
+        let current = world.cars.get(1).map(|c| c.id);
+        if current != self.opponent {
+            self.opponent = current;
+            self.passed = false;
+        }
         self.before = snapshot(&world, self.opponent);
         self.last_terms = terms;
         // The overtake's reward is paid once, when it completes, and the episode goes on to its
@@ -187,7 +214,7 @@ impl Env for RaceEnv {
             reward: terms.total() as f32,
             terminated,
             truncated,
-            info: StepInfo { success: self.passed, collision: world.end == Some(End::Collision) },
+            info: StepInfo { success: self.overtakes > 0, collision: world.end == Some(End::Collision) },
         };
         self.world = Some(world);
         transition

@@ -62,7 +62,8 @@ commands:
                                                 the paper's Tables I-III, runtime and a sweep of DIR
   merge PARTS... [--out FILE.md] [--json]       combine the part files of --shard runs
   train [--track FILE|ID,...] [--steps N] [--envs N] [--seed N] [--threads N] --out FILE.safetensors
-      [--log FILE.jsonl] [--json]              train the RL behaviour selector with PPO
+      [--respawn] [--episode-steps N] [--log FILE.jsonl] [--json]
+                                                train the RL behaviour selector with PPO
   raceline --track FILE [--vehicle FILE] --out FILE.json
                                                 optimise the raceline, write a track file caching it
   soak --tracks DIR [--laps N] [--threads N] [--json]

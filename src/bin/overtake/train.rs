@@ -1,5 +1,5 @@
 //! `overtake train --track FILE|ID[,…] [--steps N] [--envs N] [--seed N] [--threads N]
-//! --out FILE.safetensors [--log FILE.jsonl] [--json]`: trains the RL behaviour selector with
+//! [--respawn] [--episode-steps N] --out FILE.safetensors [--log FILE.jsonl] [--json]`: trains the RL behaviour selector with
 //! PPO on the given tracks (default: the project's own training tracks) and writes the checkpoint.
 
 use std::io::Write;
@@ -12,8 +12,10 @@ use crate::args::{self, Spec};
 use crate::failure::Failure;
 use crate::inputs;
 
-const SPEC: Spec =
-    Spec { options: &["track", "steps", "envs", "seed", "threads", "out", "log"], flags: &["json"] };
+const SPEC: Spec = Spec {
+    options: &["track", "steps", "envs", "seed", "threads", "out", "log", "episode-steps"],
+    flags: &["json", "respawn"],
+};
 
 /// Default environment steps: the shipped policy's run, 16.5 minutes on a 2-core machine.
 const DEFAULT_STEPS: u64 = 300_000;
@@ -38,6 +40,13 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         return Err(Failure::usage(format!("train: --threads {threads} must be within 1..=256")));
     }
     let seed: u64 = parsed.parse_or("seed", 1, "a whole number")?;
+    let default_episode = RaceTraining::new(seed, steps).env.max_steps;
+    let episode_steps: usize = parsed.parse_or("episode-steps", default_episode, "a whole number")?;
+    if !(1..=4000).contains(&episode_steps) {
+        return Err(Failure::usage(format!(
+            "train: --episode-steps {episode_steps} must be within 1..=4000"
+        )));
+    }
     let mut setups = Vec::new();
     let mut ids = Vec::new();
     // By default the project's own tracks (`rl::training::TRAINING_TRACKS`); the real circuits
@@ -54,6 +63,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let mut training = RaceTraining::new(seed, steps);
     training.envs = envs;
     training.ppo.threads = threads;
+    training.env.respawn = parsed.flag("respawn");
+    training.env.max_steps = episode_steps;
     let started = Instant::now();
     let json = parsed.flag("json");
     let mut write_error = None;
@@ -81,6 +92,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "envs": envs,
             "threads": threads,
             "seed": seed,
+            "respawn": training.env.respawn,
+            "episode_steps": episode_steps,
             "wall_s": wall_s,
         });
         println!("{summary}");
