@@ -168,6 +168,7 @@ impl TermCosts {
 pub(super) const TRACK_LIMIT_SLACK_M: f64 = 0.02;
 
 /// Reference-line data at one time point of a longitudinal profile, shared by its group.
+#[derive(Clone, Debug)]
 pub struct Station {
     /// Time, s.
     pub t: f64,
@@ -458,4 +459,35 @@ pub fn utilisation(point: &PointKinematics, vehicle: &Vehicle) -> f64 {
 #[inline]
 pub(super) fn point_utilisation(point: &PointKinematics, limits: &Limits) -> f64 {
     limits.utilisation(point.v, point.apparent.load, point.apparent.ax, point.apparent.ay)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planner::Polynomial;
+    use crate::track::shipped;
+    use crate::vehicle::Vehicle;
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    /// `Station::many` gives `Station::new`'s bits at every time, across its 32-station blocks,
+    /// on a banked track (pitch and bank trig and rates in play) and across the lap's end.
+    #[wasm_bindgen_test(unsupported = test)]
+    fn many_stations_are_the_single_ones_to_the_bit() {
+        let track = shipped::shipped("banked_oval").unwrap().unwrap();
+        let reference = ReferenceLine::for_track(&track, &Vehicle::ego_preset()).unwrap();
+        let s0 = reference.length() - 150.0;
+        let lon = Polynomial::quartic(s0, 70.0, -3.0, 55.0, 0.0, 7.0);
+        let times: Vec<f64> = (0..70).map(|k| 0.1 * k as f64).collect();
+        let mut many = Vec::new();
+        Station::many(&reference, &lon, &times, |k, st| many.push((k, st.clone())));
+        assert_eq!(many.len(), times.len());
+        assert!(
+            many.iter().any(|(_, st)| st.lon[0] > reference.length()),
+            "the profile crosses the lap's end"
+        );
+        for (k, st) in &many {
+            let one = Station::new(&reference, &lon, times[*k]);
+            assert_eq!(format!("{st:?}"), format!("{one:?}"), "station {k}");
+        }
+    }
 }
