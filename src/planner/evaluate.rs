@@ -235,6 +235,11 @@ impl Station {
         mut each: impl FnMut(usize, &Station),
     ) {
         const BLOCK: usize = 32;
+        if let [t] = *times {
+            // Branch and bound prepares one station at a time: no passes to overlap, and the
+            // blocks' scratch arrays (5 kB) would only be cleared for nothing.
+            return each(0, &Station::new(reference, lon, t));
+        }
         for (b, block) in times.chunks(BLOCK).enumerate() {
             let count = block.len();
             let mut states = [[0.0; 3]; BLOCK];
