@@ -91,7 +91,7 @@ pub struct Workspace {
     /// `n[k * LANES + i]`: the lateral offset of lane i of the current chunk at station k, m
     /// (point-major, so each point's offsets are stored as one vector).
     n: Vec<F>,
-    /// Per point of the plan's times, filled by its first group (a workspace serves one plan).
+    /// Per point of the plan's times.
     point_constants: Vec<PointConstants>,
     /// `frame[k]`: the reference point and left normal at station k, m (x, y, normal x, normal
     /// y), apart from the stations so the points are written from contiguous arrays.
@@ -116,17 +116,18 @@ pub struct Workspace {
 }
 
 impl Workspace {
-    /// Empty buffers for `vehicle`.
-    pub fn new(vehicle: &Vehicle) -> Workspace {
+    /// Empty buffers for one plan of `inputs`, with its vehicle's limits and its per-point
+    /// constants prepared.
+    pub fn new(inputs: &PlanInputs) -> Workspace {
         Workspace {
             stations: Vec::new(),
             shared: Vec::new(),
             opponents: Vec::new(),
             n: Vec::new(),
-            point_constants: Vec::new(),
+            point_constants: point_constants(inputs.times, inputs.scales),
             frame: Vec::new(),
             start_excess: 0.0,
-            limits: Limits::new(vehicle),
+            limits: Limits::new(inputs.vehicle),
             order: Vec::new(),
             raceline: Vec::new(),
             velocity: Vec::new(),
@@ -180,9 +181,6 @@ fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) 
     let from = ws.stations.len();
     if from > k {
         return;
-    }
-    if ws.point_constants.is_empty() {
-        ws.point_constants = point_constants(times, scales);
     }
     Station::many(reference, &group.lon, &times[from..=k], |i, st| {
         let k = from + i;
@@ -647,7 +645,7 @@ fn point(
         costs[2][i] = w * u8;
     }
     // All ones for the lanes still alive that pass here, else 0: a mask that keeps their costs.
-    let live: [u32; LANES] = lanes::each(|i| 0u32.wrapping_sub(acc.alive[i] & u32::from(code[i] == 0)));
+    let live: [u32; LANES] = lanes::each(|i| lanes::mask((acc.alive[i] != 0) & (code[i] == 0)));
     let (mut c_pr, mut c_c) = ([0.0; LANES], [0.0; LANES]);
     let (kn, collision_scale) = (scales.proximity_kn as F, scales.collision_scale as F);
     for opp in near {
@@ -714,9 +712,8 @@ fn store_offsets(into: &mut [F], k: usize, n: &Lanes) {
     into[k * LANES..(k + 1) * LANES].copy_from_slice(n);
 }
 
-/// `x` where `mask` is all ones, +0 where it is 0: a select written as a bitwise and, which
-/// vectorises where LLVM would otherwise branch per lane.
+/// `x` where `mask` is all ones, +0 where it is 0 ([`lanes::select`] against +0).
 #[inline(always)]
 fn keep(x: F, mask: u32) -> F {
-    F::from_bits(x.to_bits() & mask)
+    lanes::select(mask, x, 0.0)
 }

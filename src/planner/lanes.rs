@@ -51,6 +51,12 @@ pub fn max(a: F, b: F) -> F {
     if a > b { a } else { b }
 }
 
+/// All ones where `b` holds, else 0: a mask for [`select`], as wide as the f32 lanes.
+#[inline(always)]
+pub fn mask(b: bool) -> u32 {
+    0u32.wrapping_sub(u32::from(b))
+}
+
 /// `a` where `mask` is all ones, `b` where it is 0 (no other masks), as bitwise operations:
 /// LLVM vectorises them on every target, where a plain `if` can stay a scalar branch per lane.
 #[inline(always)]

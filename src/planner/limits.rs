@@ -48,7 +48,7 @@ impl Table {
             for i in 0..LANES {
                 // A mask and bitwise selects: written as `if`, the AVX2 copy compared and
                 // branched lane by lane (a fifth of the cycle).
-                let take = 0u32.wrapping_sub(u32::from(r[0] <= x[i]));
+                let take = lanes::mask(r[0] <= x[i]);
                 x0[i] = lanes::select(take, r[0], x0[i]);
                 y0[i] = lanes::select(take, r[1], y0[i]);
                 slope[i] = lanes::select(take, r[2], slope[i]);

@@ -405,8 +405,8 @@ pub fn plan_reusing(request: &PlanRequest, detail: Detail, spent: Candidates) ->
     let count: usize = ends.iter().map(|g| g.lat.len()).sum();
     let mut candidates = spent.emptied(times.len(), count);
     let scales = config.costs;
-    let mut workspace = group::Workspace::new(vehicle);
     let inputs = group::PlanInputs { reference, vehicle, times: &times, opponents, scales: &scales };
+    let mut workspace = group::Workspace::new(&inputs);
     match detail {
         Detail::Full => {
             for group in &ends {

@@ -1,6 +1,7 @@
 //! `overtake train --track FILE|ID[,…] [--steps N] [--envs N] [--seed N] [--threads N]
-//! [--respawn] [--episode-steps N] --out FILE.safetensors [--log FILE.jsonl] [--json]`: trains the RL behaviour selector with
-//! PPO on the given tracks (default: the project's own training tracks) and writes the checkpoint.
+//! [--respawn] [--episode-steps N] --out FILE.safetensors [--log FILE.jsonl] [--json]`: trains
+//! the RL behaviour selector with PPO on the given tracks (default: the project's own training
+//! tracks) and writes the checkpoint.
 
 use std::io::Write;
 use std::path::Path;
@@ -40,8 +41,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         return Err(Failure::usage(format!("train: --threads {threads} must be within 1..=256")));
     }
     let seed: u64 = parsed.parse_or("seed", 1, "a whole number")?;
-    let default_episode = RaceTraining::new(seed, steps).env.max_steps;
-    let episode_steps: usize = parsed.parse_or("episode-steps", default_episode, "a whole number")?;
+    let mut training = RaceTraining::new(seed, steps);
+    let episode_steps: usize = parsed.parse_or("episode-steps", training.env.max_steps, "a whole number")?;
     if !(1..=4000).contains(&episode_steps) {
         return Err(Failure::usage(format!(
             "train: --episode-steps {episode_steps} must be within 1..=4000"
@@ -60,7 +61,6 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let log_path = parsed.value("log").map_or_else(|| Path::new(out).with_extension("jsonl"), Into::into);
     let mut log = std::fs::File::create(&log_path)
         .map_err(|e| Failure::runtime(format!("train: --log {}: {e}", log_path.display())))?;
-    let mut training = RaceTraining::new(seed, steps);
     training.envs = envs;
     training.ppo.threads = threads;
     training.env.respawn = parsed.flag("respawn");
