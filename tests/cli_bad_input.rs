@@ -174,6 +174,15 @@ const CASES: &[Case] = &[
     case(&["train", "--out", "{tmp}/p.safetensors", "--threads", "0"], &["--threads", "0"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--episode-steps", "0"], &["--episode-steps", "0"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--episode-steps", "long"], &["--episode-steps", "long"]),
+    case(&["train", "--out", "{tmp}/p.safetensors", "--failure-penalty", "-1"], &["--failure-penalty", "-1"]),
+    case(
+        &["train", "--out", "{tmp}/p.safetensors", "--failure-penalty", "NaN"],
+        &["--failure-penalty", "NaN"],
+    ),
+    case(
+        &["train", "--out", "{tmp}/p.safetensors", "--failure-penalty", "big"],
+        &["--failure-penalty", "big"],
+    ),
     case(&["train", "--out", "{tmp}/p.safetensors", "--respawn", "yes"], &["yes"]),
     case(&["train", "--steps", "10"], &["--out"]),
     // raceline

@@ -62,7 +62,7 @@ commands:
                                                 the paper's Tables I-III, runtime and a sweep of DIR
   merge PARTS... [--out FILE.md] [--json]       combine the part files of --shard runs
   train [--track FILE|ID,...] [--steps N] [--envs N] [--seed N] [--threads N] --out FILE.safetensors
-      [--respawn] [--episode-steps N] [--log FILE.jsonl] [--json]
+      [--respawn] [--episode-steps N] [--failure-penalty X] [--log FILE.jsonl] [--json]
                                                 train the RL behaviour selector with PPO
   raceline --track FILE [--vehicle FILE] --out FILE.json
                                                 optimise the raceline, write a track file caching it

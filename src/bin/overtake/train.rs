@@ -1,5 +1,6 @@
 //! `overtake train --track FILE|ID[,…] [--steps N] [--envs N] [--seed N] [--threads N]
-//! [--respawn] [--episode-steps N] --out FILE.safetensors [--log FILE.jsonl] [--json]`: trains
+//! [--respawn] [--episode-steps N] [--failure-penalty X] --out FILE.safetensors [--log FILE.jsonl]
+//! [--json]`: trains
 //! the RL behaviour selector with PPO on the given tracks (default: the project's own training
 //! tracks) and writes the checkpoint.
 
@@ -14,12 +15,15 @@ use crate::failure::Failure;
 use crate::inputs;
 
 const SPEC: Spec = Spec {
-    options: &["track", "steps", "envs", "seed", "threads", "out", "log", "episode-steps"],
+    options: &["track", "steps", "envs", "seed", "threads", "out", "log", "episode-steps", "failure-penalty"],
     flags: &["json", "respawn"],
 };
 
 /// Default environment steps: the shipped policy's run, 16.5 minutes on a 2-core machine.
 const DEFAULT_STEPS: u64 = 300_000;
+/// Largest failure penalty accepted: a hundred times the success reward's default is far past
+/// any useful value, and keeps the returns (and the value loss) finite.
+const MAX_FAILURE_PENALTY: f64 = 100.0;
 /// Most environment steps accepted.
 const MAX_STEPS: u64 = 1_000_000_000;
 
@@ -48,6 +52,12 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "train: --episode-steps {episode_steps} must be within 1..=4000"
         )));
     }
+    let failure: f64 = parsed.parse_or("failure-penalty", training.env.reward.failure, "a number")?;
+    if !(failure.is_finite() && (0.0..=MAX_FAILURE_PENALTY).contains(&failure)) {
+        return Err(Failure::usage(format!(
+            "train: --failure-penalty {failure} must be a number within 0..={MAX_FAILURE_PENALTY}"
+        )));
+    }
     let mut setups = Vec::new();
     let mut ids = Vec::new();
     // By default the project's own tracks (`rl::training::TRAINING_TRACKS`); the real circuits
@@ -65,6 +75,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     training.ppo.threads = threads;
     training.env.respawn = parsed.flag("respawn");
     training.env.max_steps = episode_steps;
+    training.env.reward.failure = failure;
     let started = Instant::now();
     let json = parsed.flag("json");
     let mut write_error = None;
@@ -94,6 +105,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "seed": seed,
             "respawn": training.env.respawn,
             "episode_steps": episode_steps,
+            "failure_penalty": failure,
             "wall_s": wall_s,
         });
         println!("{summary}");
