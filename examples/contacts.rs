@@ -2,9 +2,12 @@
 //! at which the ego last had a feasible candidate free of predicted overlap, how many steps
 //! before the contact that was, how many fallback steps (no feasible candidate) came after it,
 //! and the ego's and opponent's states at both steps. Run with
-//! `cargo run --release --example contacts -- TRACK raceline|reactive nr|ag|cd [SCENARIOS] [SEED] [SCALES]`
+//! `cargo run --release --example contacts -- TRACK raceline|reactive nr|ag|cd|rl[:POLICY] [SCENARIOS] [SEED] [SCALES]`
 //! (defaults 40, 1 and none, the campaign's own scenarios; SCALES is the text of `campaign
-//! --scales`, e.g. `k_n=0.1,pinch=2.5`). The README's simulator calibration quotes it.
+//! --scales`, e.g. `k_n=0.1,pinch=2.5`). Mode `rl` runs the shipped policy, `rl:FILE` another
+//! checkpoint; each contact then also lists the weight set the policy chose at its last steps,
+//! and the end a tally of the set in use at the contacts. The README's simulator calibration
+//! and RL evaluation quote it.
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() {
@@ -17,14 +20,15 @@ fn main() {
 #[cfg(not(target_arch = "wasm32"))]
 fn run() -> Result<(), String> {
     use overtake::planner::{CostScales, FrenetState, PlannerConfig, WeightSet};
+    use overtake::rl::PolicySelector;
     use overtake::sim::campaign::{self, CampaignSpec};
     use overtake::sim::scenario::{Mode, OpponentKind};
-    use overtake::sim::{Setup, World};
+    use overtake::sim::{Setup, WeightSelector, World};
     use overtake::track::Track;
     use std::sync::Arc;
 
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: contacts TRACK raceline|reactive nr|ag|cd [SCENARIOS] [SEED] [SCALES]";
+    let usage = "usage: contacts TRACK raceline|reactive nr|ag|cd|rl[:POLICY] [SCENARIOS] [SEED] [SCALES]";
     let [path, opponent, mode, ..] = args.as_slice() else { return Err(usage.into()) };
     let number = |i: usize, default: u64, name: &str| -> Result<u64, String> {
         args.get(i).map_or(Ok(default), |v| v.parse().map_err(|_| format!("{name}: not a count: {v:?}")))
@@ -32,21 +36,45 @@ fn run() -> Result<(), String> {
     let (scenarios, seed) = (number(3, 40, "SCENARIOS")? as usize, number(4, 1, "SEED")?);
     let opponent = OpponentKind::from_name(opponent)
         .ok_or_else(|| format!("opponent: expected raceline or reactive, got {opponent:?}"))?;
-    let weights =
-        WeightSet::preset(mode).ok_or_else(|| format!("mode: expected nr, ag or cd, got {mode:?}"))?;
+    // The policy's selector and its library's names, in mode rl.
+    let policy: Option<(Arc<dyn WeightSelector>, Vec<String>)> = match mode.strip_prefix("rl") {
+        Some(rest) => {
+            let path = match rest.strip_prefix(':') {
+                Some(file) => file.to_owned(),
+                None if rest.is_empty() => {
+                    concat!(env!("CARGO_MANIFEST_DIR"), "/www/policies/overtake-rl.safetensors").to_owned()
+                }
+                None => return Err(format!("mode: expected rl or rl:FILE, got {mode:?}")),
+            };
+            let bytes = std::fs::read(&path).map_err(|e| format!("policy {path}: {e}"))?;
+            let selector =
+                PolicySelector::from_bytes(&bytes, &path).map_err(|e| format!("policy {path}: {e}"))?;
+            let names = selector.library().iter().map(|a| a.name.clone()).collect();
+            Some((Arc::new(selector), names))
+        }
+        None => None,
+    };
+    let mode = match policy {
+        Some(_) => Mode::Rl,
+        None => Mode::Custom(
+            WeightSet::preset(mode)
+                .ok_or_else(|| format!("mode: expected nr, ag, cd or rl[:FILE], got {mode:?}"))?,
+        ),
+    };
     let track = Track::load(std::path::Path::new(path)).map_err(|e| format!("track {path}: {e}"))?;
     let costs = match args.get(5) {
         Some(text) => CostScales::default().with_overrides(text).map_err(|e| format!("SCALES: {e}"))?,
         None => CostScales::default(),
     };
     let setup = Arc::new(Setup::new("contacts", track, PlannerConfig { costs, ..PlannerConfig::default() })?);
-    let mode = Mode::Custom(weights);
     let spec = CampaignSpec { scenarios, seed, opponent, modes: vec![mode], threads: 1 };
     let line = setup.ego_reference.line();
     let mut gaps = Vec::new();
+    // Contacts by the set the policy had chosen for the plan driven into them (mode rl).
+    let mut at_contact = std::collections::BTreeMap::<String, usize>::new();
     for k in 0..scenarios {
         let scenario = campaign::scenario(&setup, &spec, mode, k);
-        let mut world = World::for_mode(Arc::clone(&setup), &scenario, None)?;
+        let mut world = World::for_mode(Arc::clone(&setup), &scenario, policy.as_ref().map(|p| &p.0))?;
         // Every candidate worked out in full, so the counts below are of the whole fan: the
         // simulator's own plans stop hopeless candidates early and would count those as failed.
         // The run is the same either way.
@@ -55,6 +83,7 @@ fn run() -> Result<(), String> {
         // the plan followed there; kept for the last step and the last with a free candidate.
         let (mut last, mut last_free) = (None, None);
         let (mut steps, mut fallbacks_since_free) = (0, 0);
+        let mut chosen = Vec::new();
         while world.end.is_none() {
             if let (Some(ego), Some(opp)) = (world.cars.first(), world.cars.get(1)) {
                 let (feasible, free) = ego.plan.as_ref().map_or((0, 0), |p| {
@@ -70,6 +99,9 @@ fn run() -> Result<(), String> {
                     fallbacks_since_free += 1;
                 }
                 last = Some(step);
+            }
+            if let (Some((_, names)), Some(k)) = (&policy, world.selection) {
+                chosen.push(names[k].clone());
             }
             steps += 1;
             world.step();
@@ -103,10 +135,17 @@ fn run() -> Result<(), String> {
         if let Some(step) = last {
             println!("  last step:                 {}", describe(step));
         }
+        if let Some(set) = chosen.last() {
+            println!("  sets chosen, last 10 steps: {}", chosen[chosen.len().saturating_sub(10)..].join(" "));
+            *at_contact.entry(set.clone()).or_default() += 1;
+        }
     }
     gaps.sort_unstable();
     let median = gaps.get(gaps.len() / 2).map_or("-".into(), |g| g.to_string());
     println!("contacts with a free plan before them: {}, steps between (median): {median}", gaps.len());
+    if !at_contact.is_empty() {
+        println!("set in use at the contacts: {at_contact:?}");
+    }
     Ok(())
 }
 
