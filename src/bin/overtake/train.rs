@@ -19,7 +19,8 @@ const SPEC: Spec = Spec {
     flags: &["json", "respawn"],
 };
 
-/// Default environment steps: the shipped policy's run, 16.5 minutes on a 2-core machine.
+/// Default environment steps: a short run (a few minutes on 2 cores); the shipped policy took
+/// 2,000,000 with `--respawn` (README, training).
 const DEFAULT_STEPS: u64 = 300_000;
 /// Largest failure penalty accepted: a hundred times the success reward's default is far past
 /// any useful value, and keeps the returns (and the value loss) finite.
