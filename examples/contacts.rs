@@ -71,7 +71,7 @@ fn run() -> Result<(), String> {
     let line = setup.ego_reference.line();
     let mut gaps = Vec::new();
     // Contacts by the set the policy had chosen for the plan driven into them (mode rl).
-    let mut at_contact = std::collections::BTreeMap::<String, usize>::new();
+    let mut at_contact = std::collections::BTreeMap::<&str, usize>::new();
     for k in 0..scenarios {
         let scenario = campaign::scenario(&setup, &spec, mode, k);
         let mut world = World::for_mode(Arc::clone(&setup), &scenario, policy.as_ref().map(|p| &p.0))?;
@@ -100,9 +100,8 @@ fn run() -> Result<(), String> {
                 }
                 last = Some(step);
             }
-            if let (Some((_, names)), Some(k)) = (&policy, world.selection) {
-                chosen.push(names[k].clone());
-            }
+            // Only a selector sets `selection`, so this stays empty outside mode rl.
+            chosen.extend(world.selection);
             steps += 1;
             world.step();
         }
@@ -135,9 +134,11 @@ fn run() -> Result<(), String> {
         if let Some(step) = last {
             println!("  last step:                 {}", describe(step));
         }
-        if let Some(set) = chosen.last() {
-            println!("  sets chosen, last 10 steps: {}", chosen[chosen.len().saturating_sub(10)..].join(" "));
-            *at_contact.entry(set.clone()).or_default() += 1;
+        if let (Some((_, names)), Some(&set)) = (&policy, chosen.last()) {
+            let last: Vec<&str> =
+                chosen[chosen.len().saturating_sub(10)..].iter().map(|&k| names[k].as_str()).collect();
+            println!("  sets chosen, last 10 steps: {}", last.join(" "));
+            *at_contact.entry(names[set].as_str()).or_default() += 1;
         }
     }
     gaps.sort_unstable();

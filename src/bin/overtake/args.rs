@@ -39,6 +39,30 @@ impl Parsed {
             Some(raw) => raw.parse().map_err(|_| format!("--{name} `{raw}` is not {what}")),
         }
     }
+
+    /// As [`Parsed::parse_or`], and the value must lie in `range` (NaN never does); the error
+    /// names the command, the flag, the value and the range.
+    pub fn parse_within<T>(
+        &self,
+        command: &str,
+        name: &str,
+        default: T,
+        range: std::ops::RangeInclusive<T>,
+        what: &str,
+    ) -> Result<T, String>
+    where
+        T: std::str::FromStr + PartialOrd + std::fmt::Display,
+    {
+        let value = self.parse_or(name, default, what)?;
+        if !range.contains(&value) {
+            return Err(format!(
+                "{command}: --{name} {value} must be within {}..={}",
+                range.start(),
+                range.end()
+            ));
+        }
+        Ok(value)
+    }
 }
 
 /// Parses `args` (after the subcommand name) against `spec`; any argument that is not an

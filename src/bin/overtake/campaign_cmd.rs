@@ -50,12 +50,13 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             })
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let scenarios: usize = parsed.parse_or("scenarios", DEFAULT_SCENARIOS, "a whole number")?;
-    if !(1..=MAX_SCENARIOS).contains(&scenarios) {
-        return Err(Failure::usage(format!(
-            "campaign: --scenarios {scenarios} must be within 1..={MAX_SCENARIOS}"
-        )));
-    }
+    let scenarios = parsed.parse_within(
+        "campaign",
+        "scenarios",
+        DEFAULT_SCENARIOS,
+        1..=MAX_SCENARIOS,
+        "a whole number",
+    )?;
     let threads = output::threads(&parsed, "campaign")?;
     let costs = inputs::scales(parsed.value("scales"), "campaign")?;
     let shard = parsed.value("shard").map(Shard::parse).transpose().map_err(|e| format!("campaign: {e}"))?;

@@ -1,4 +1,4 @@
-//! Options and outputs that `campaign`, `reproduce` and `merge` share: counts, thread numbers,
+//! Options and outputs that `campaign`, `reproduce`, `merge` and `train` share: counts, thread numbers,
 //! shortened distances, files written, and the rendering of merged results.
 
 use overtake::results::{Merged, render};
@@ -13,22 +13,12 @@ pub const MAX_SCENARIOS: usize = 100_000;
 /// `--threads N` (default: every core), within 1..=256.
 pub fn threads(parsed: &Parsed, command: &str) -> Result<usize, Failure> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let threads: usize = parsed.parse_or("threads", cores, "a whole number")?;
-    if !(1..=256).contains(&threads) {
-        return Err(Failure::usage(format!("{command}: --threads {threads} must be within 1..=256")));
-    }
-    Ok(threads)
+    Ok(parsed.parse_within(command, "threads", cores, 1..=256, "a whole number")?)
 }
 
 /// `--name N` as a count within `min..=MAX_SCENARIOS` (required present by the caller).
 pub fn count(parsed: &Parsed, name: &str, min: usize, command: &str) -> Result<usize, Failure> {
-    let n: usize = parsed.parse_or(name, min, "a whole number")?;
-    if !(min..=MAX_SCENARIOS).contains(&n) {
-        return Err(Failure::usage(format!(
-            "{command}: --{name} {n} must be within {min}..={MAX_SCENARIOS}"
-        )));
-    }
-    Ok(n)
+    Ok(parsed.parse_within(command, name, min, min..=MAX_SCENARIOS, "a whole number")?)
 }
 
 /// `--distance M`: every run cut to M metres (10..=100 000), for smoke tests.

@@ -1,8 +1,7 @@
 //! `overtake train --track FILE|ID[,…] [--steps N] [--envs N] [--seed N] [--threads N]
 //! [--respawn] [--episode-steps N] [--failure-penalty X] --out FILE.safetensors [--log FILE.jsonl]
-//! [--json]`: trains
-//! the RL behaviour selector with PPO on the given tracks (default: the project's own training
-//! tracks) and writes the checkpoint.
+//! [--json]`: trains the RL behaviour selector with PPO on the given tracks (default: the
+//! project's own training tracks) and writes the checkpoint.
 
 use std::io::Write;
 use std::path::Path;
@@ -12,7 +11,7 @@ use overtake::rl::training::{self, RaceTraining};
 
 use crate::args::{self, Spec};
 use crate::failure::Failure;
-use crate::inputs;
+use crate::{inputs, output};
 
 const SPEC: Spec = Spec {
     options: &["track", "steps", "envs", "seed", "threads", "out", "log", "episode-steps", "failure-penalty"],
@@ -32,33 +31,20 @@ const MAX_STEPS: u64 = 1_000_000_000;
 pub fn main(argv: &[String]) -> Result<(), Failure> {
     let parsed = args::parse("train", argv, &SPEC)?;
     let out = parsed.value("out").ok_or("train: --out FILE.safetensors is required")?;
-    let steps: u64 = parsed.parse_or("steps", DEFAULT_STEPS, "a whole number")?;
-    if !(1..=MAX_STEPS).contains(&steps) {
-        return Err(Failure::usage(format!("train: --steps {steps} must be within 1..={MAX_STEPS}")));
-    }
-    let envs: usize = parsed.parse_or("envs", 8, "a whole number")?;
-    if !(1..=256).contains(&envs) {
-        return Err(Failure::usage(format!("train: --envs {envs} must be within 1..=256")));
-    }
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let threads: usize = parsed.parse_or("threads", cores, "a whole number")?;
-    if !(1..=256).contains(&threads) {
-        return Err(Failure::usage(format!("train: --threads {threads} must be within 1..=256")));
-    }
+    let steps = parsed.parse_within("train", "steps", DEFAULT_STEPS, 1..=MAX_STEPS, "a whole number")?;
+    let envs = parsed.parse_within("train", "envs", 8, 1..=256, "a whole number")?;
+    let threads = output::threads(&parsed, "train")?;
     let seed: u64 = parsed.parse_or("seed", 1, "a whole number")?;
     let mut training = RaceTraining::new(seed, steps);
-    let episode_steps: usize = parsed.parse_or("episode-steps", training.env.max_steps, "a whole number")?;
-    if !(1..=4000).contains(&episode_steps) {
-        return Err(Failure::usage(format!(
-            "train: --episode-steps {episode_steps} must be within 1..=4000"
-        )));
-    }
-    let failure: f64 = parsed.parse_or("failure-penalty", training.env.reward.failure, "a number")?;
-    if !(failure.is_finite() && (0.0..=MAX_FAILURE_PENALTY).contains(&failure)) {
-        return Err(Failure::usage(format!(
-            "train: --failure-penalty {failure} must be a number within 0..={MAX_FAILURE_PENALTY}"
-        )));
-    }
+    let episode_steps =
+        parsed.parse_within("train", "episode-steps", training.env.max_steps, 1..=4000, "a whole number")?;
+    let failure = parsed.parse_within(
+        "train",
+        "failure-penalty",
+        training.env.reward.failure,
+        0.0..=MAX_FAILURE_PENALTY,
+        "a number",
+    )?;
     let mut setups = Vec::new();
     let mut ids = Vec::new();
     // By default the project's own tracks (`rl::training::TRAINING_TRACKS`); the real circuits
