@@ -75,7 +75,7 @@ fn assert_clean(report: &SoakReport, files: &[PathBuf], modes: usize) {
 fn the_shipped_tracks_in_every_mode_give_no_panic_and_no_non_finite_state() {
     let files =
         overtake::track::folder::track_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("tracks")).unwrap();
-    assert_eq!(files.len(), 5, "tracks/index.json is the page's list, not a track: {files:?}");
+    assert_eq!(files.len(), 6, "tracks/index.json is the page's list, not a track: {files:?}");
     // Half a lap: about 7 s on one thread in the debug profile (a whole lap is 16 s).
     let report = soak::soak(&files, &spec(0.5, 1), Some(&shipped_policy()));
     assert_clean(&report, &files, ALL_MODES.len());

@@ -47,7 +47,7 @@ impl RaceTraining {
 }
 
 /// The shipped tracks `overtake train` trains on by default, by id.
-pub const TRAINING_TRACKS: [&str; 3] = ["training_park", "oval", "banked_oval"];
+pub const TRAINING_TRACKS: [&str; 4] = ["training_park", "oval", "banked_oval", "braking_park"];
 
 impl RaceTraining {
     /// The browser's defaults for `total_steps` env steps from `seed`: those of
@@ -164,7 +164,7 @@ mod tests {
     #[wasm_bindgen_test(unsupported = test)]
     fn a_session_saves_its_policy_mid_run_and_the_bytes_load_as_a_selector() {
         let setups = training_setups().unwrap();
-        assert_eq!(setups.len(), 3);
+        assert_eq!(setups.len(), TRAINING_TRACKS.len());
         // Two tiny updates: what matters is the stepping and the bytes, not the learning.
         let mut training = RaceTraining::browser(5, 64);
         training.ppo.n_steps = 16;

@@ -4,10 +4,11 @@
 use super::{Track, TrackError};
 
 /// Id and JSON text of every shipped track (the files in `tracks/`).
-pub const SHIPPED: [(&str, &str); 5] = [
+pub const SHIPPED: [(&str, &str); 6] = [
     ("yas_marina", include_str!("../../tracks/yas_marina.json")),
     ("monza", include_str!("../../tracks/monza.json")),
     ("training_park", include_str!("../../tracks/training_park.json")),
+    ("braking_park", include_str!("../../tracks/braking_park.json")),
     ("banked_oval", include_str!("../../tracks/banked_oval.json")),
     ("oval", include_str!("../../tracks/oval.json")),
 ];
