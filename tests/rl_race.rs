@@ -99,6 +99,8 @@ fn a_short_training_run_lowers_its_loss_and_repeats_whatever_the_thread_count() 
     let mut again = Vec::new();
     let b = training::train(&setups, &training, |log| again.push(log.clone())).unwrap();
     assert_eq!(a.policy.named_params().unwrap(), b.policy.named_params().unwrap(), "thread count changed it");
+    // The files too, byte for byte, so a retrained policy has the shipped file's hash.
+    assert_eq!(a.to_bytes().unwrap(), b.to_bytes().unwrap());
     let strip = |l: &overtake::rl::UpdateLog| overtake::rl::UpdateLog { wall_s: 0.0, ..l.clone() };
     assert_eq!(logs.iter().map(strip).collect::<Vec<_>>(), again.iter().map(strip).collect::<Vec<_>>());
     let library: Vec<overtake::rl::race_env::Action> = serde_json::from_str(&a.action_library).unwrap();

@@ -40,7 +40,8 @@ fn json<T: DeserializeOwned>(meta: &HashMap<String, String>, key: &str) -> Resul
 }
 
 impl Checkpoint {
-    /// The checkpoint as safetensors bytes.
+    /// The checkpoint as safetensors bytes; equal checkpoints give equal bytes (the header's keys
+    /// are sorted).
     pub fn to_bytes(&self) -> Result<Vec<u8>, RlError> {
         Checkpoint::bytes_of(&self.policy, &self.action_library, self.ppo.as_ref(), self.env_steps)
     }
@@ -72,7 +73,8 @@ impl Checkpoint {
                 TensorView::new(Dtype::F32, shape.clone(), data).map_err(|e| corrupt(e.to_string()))?;
             views.push((name.clone(), view));
         }
-        safetensors::serialize(views, Some(meta)).map_err(|e| corrupt(e.to_string()))
+        let bytes = safetensors::serialize(views, Some(meta)).map_err(|e| corrupt(e.to_string()))?;
+        super::sorted_header::with_sorted_header(bytes).map_err(corrupt)
     }
 
     /// Reads a checkpoint and checks that it fits `spec` and `actions`; a mismatch names the

@@ -21,6 +21,7 @@ pub mod race_env;
 pub mod reward;
 mod rollout;
 pub mod selector;
+mod sorted_header;
 pub mod spec;
 pub mod synthetic;
 pub mod training;

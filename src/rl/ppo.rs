@@ -51,7 +51,9 @@ pub struct PpoConfig {
     pub vf_coef: f32,
     /// Clip the global gradient norm to this (default 0.5).
     pub max_grad_norm: f32,
-    /// Rollout threads; 0 (default): one per core, at most one per env. Results do not depend on it.
+    /// Rollout threads; 0 (default): one per core, at most one per env. Results do not depend on
+    /// it, so a checkpoint does not store it (its bytes must not depend on the machine).
+    #[serde(skip)]
     pub threads: usize,
     /// Episodes averaged in [`UpdateLog::recent_return`] (default 100).
     pub return_window: usize,
