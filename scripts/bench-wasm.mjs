@@ -10,7 +10,9 @@ const track = readFileSync(new URL('../tracks/yas_marina.json', import.meta.url)
 
 for (const [lateral, speed, relative] of [[15, 40, false], [15, 40, true]]) {
   const bench = new PlannerBench(track, lateral, speed, relative);
-  for (let i = 0; i < 20; i += 1) bench.cycle(); // warm-up: compile and tier up
+  // Warm-up for a second, not a count: V8 tiers the module up when its budget runs out, and 20
+  // cycles (12 ms) sometimes ended before that, once giving 891 µs for a 555 µs cycle.
+  for (const start = performance.now(); performance.now() - start < 1000; ) bench.cycle();
   const times = [];
   let feasible = 0;
   for (let i = 0; i < runs; i += 1) {
