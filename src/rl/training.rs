@@ -164,7 +164,13 @@ mod tests {
     #[wasm_bindgen_test(unsupported = test)]
     fn a_session_saves_its_policy_mid_run_and_the_bytes_load_as_a_selector() {
         let setups = training_setups().unwrap();
-        assert_eq!(setups.len(), TRAINING_TRACKS.len());
+        let ids: Vec<&str> = setups.iter().map(|s| s.track_id.as_str()).collect();
+        assert_eq!(ids, TRAINING_TRACKS);
+        // The evaluation circuits stay unseen in training.
+        assert!(ids.iter().all(|id| {
+            crate::track::shipped::shipped(id)
+                .is_some_and(|t| !t.unwrap().source().starts_with("APPROXIMATE"))
+        }));
         // Two tiny updates: what matters is the stepping and the bytes, not the learning.
         let mut training = RaceTraining::browser(5, 64);
         training.ppo.n_steps = 16;
