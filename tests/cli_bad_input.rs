@@ -175,6 +175,8 @@ const CASES: &[Case] = &[
     case(&["train", "--out", "{tmp}/p.safetensors", "--episode-steps", "0"], &["--episode-steps", "0"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--episode-steps", "long"], &["--episode-steps", "long"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--failure-penalty", "-1"], &["--failure-penalty", "-1"]),
+    case(&["train", "--out", "{tmp}/p.safetensors", "--save-every", "0"], &["--save-every", "0"]),
+    case(&["train", "--out", "{tmp}/p.safetensors", "--save-every", "often"], &["--save-every", "often"]),
     case(
         &["train", "--out", "{tmp}/p.safetensors", "--failure-penalty", "NaN"],
         &["--failure-penalty", "NaN"],

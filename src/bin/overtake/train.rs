@@ -1,20 +1,32 @@
 //! `overtake train --track FILE|ID[,…] [--steps N] [--envs N] [--seed N] [--threads N]
-//! [--respawn] [--episode-steps N] [--failure-penalty X] --out FILE.safetensors [--log FILE.jsonl]
-//! [--json]`: trains the RL behaviour selector with PPO on the given tracks (default: the
-//! project's own training tracks) and writes the checkpoint.
+//! [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] --out FILE.safetensors
+//! [--log FILE.jsonl] [--json]`: trains the RL behaviour selector with PPO on the given tracks
+//! (default: the project's own training tracks) and writes the checkpoint, and with
+//! `--save-every` a snapshot `FILE-<env steps>.safetensors` each time another N env steps are done.
 
 use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
 
-use overtake::rl::training::{self, RaceTraining};
+use overtake::rl::training::{RaceSession, RaceTraining};
 
 use crate::args::{self, Spec};
 use crate::failure::Failure;
 use crate::{inputs, output};
 
 const SPEC: Spec = Spec {
-    options: &["track", "steps", "envs", "seed", "threads", "out", "log", "episode-steps", "failure-penalty"],
+    options: &[
+        "track",
+        "steps",
+        "envs",
+        "seed",
+        "threads",
+        "out",
+        "log",
+        "episode-steps",
+        "failure-penalty",
+        "save-every",
+    ],
     flags: &["json", "respawn"],
 };
 
@@ -45,6 +57,10 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         0.0..=MAX_FAILURE_PENALTY,
         "a number",
     )?;
+    let save_every: Option<u64> = match parsed.value("save-every") {
+        None => None,
+        Some(_) => Some(parsed.parse_within("train", "save-every", 0, 1..=MAX_STEPS, "a whole number")?),
+    };
     let mut setups = Vec::new();
     let mut ids = Vec::new();
     // By default the project's own tracks (`rl::training::TRAINING_TRACKS`); the real circuits
@@ -66,15 +82,34 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let started = Instant::now();
     let json = parsed.flag("json");
     let mut write_error = None;
-    let checkpoint = training::train(&setups, &training, |update| {
+    let mut session =
+        RaceSession::new(&setups, &training).map_err(|e| Failure::runtime(format!("train: {e}")))?;
+    let mut snapshots = Vec::new();
+    let mut next_snapshot = save_every.unwrap_or(u64::MAX);
+    while !session.done() {
+        let update = session.update().map_err(|e| Failure::runtime(format!("train: {e}")))?;
         if let Err(e) = update.write_json_line(&mut log) {
             write_error.get_or_insert(e);
         }
         if !json {
             eprintln!("{}", update.to_json_line());
         }
-    })
-    .map_err(|e| Failure::runtime(format!("train: {e}")))?;
+        // An update takes envs × n_steps env steps, so a snapshot falls at the first update
+        // boundary at or past each multiple of N, and the final checkpoint is `--out` itself.
+        if let Some(every) = save_every {
+            let steps = session.env_steps();
+            if steps >= next_snapshot && !session.done() {
+                let path = snapshot_path(out, steps);
+                let bytes =
+                    session.checkpoint_bytes().map_err(|e| Failure::runtime(format!("train: {e}")))?;
+                std::fs::write(&path, bytes)
+                    .map_err(|e| Failure::runtime(format!("train: --save-every {}: {e}", path.display())))?;
+                snapshots.push(path.display().to_string());
+                next_snapshot = (steps / every + 1) * every;
+            }
+        }
+    }
+    let checkpoint = session.into_checkpoint();
     if let Some(e) = write_error {
         return Err(Failure::runtime(format!("train: --log {}: {e}", log_path.display())));
     }
@@ -94,10 +129,19 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "episode_steps": episode_steps,
             "failure_penalty": failure,
             "wall_s": wall_s,
+            "snapshots": snapshots,
         });
         println!("{summary}");
     } else {
         println!("trained {} steps on {} in {wall_s:.0} s: {out}", checkpoint.env_steps, ids.join(", "));
     }
     Ok(())
+}
+
+/// `FILE.safetensors` → `FILE-<steps>.safetensors`, next to it.
+fn snapshot_path(out: &str, steps: u64) -> std::path::PathBuf {
+    let out = Path::new(out);
+    let stem = out.file_stem().map_or_else(|| "checkpoint".into(), |s| s.to_string_lossy());
+    let ext = out.extension().map_or_else(|| "safetensors".into(), |e| e.to_string_lossy());
+    out.with_file_name(format!("{stem}-{steps}.{ext}"))
 }
