@@ -177,6 +177,15 @@ const CASES: &[Case] = &[
     case(&["train", "--out", "{tmp}/p.safetensors", "--failure-penalty", "-1"], &["--failure-penalty", "-1"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--save-every", "0"], &["--save-every", "0"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--save-every", "often"], &["--save-every", "often"]),
+    // select
+    case(&["select"], &["--policies", "required"]),
+    case(&["select", "--policies", "Cargo.toml"], &["--policies", "Cargo.toml"]),
+    case(&["select", "--policies", "{tmp}/missing.safetensors"], &["--policies", "missing.safetensors"]),
+    case(&["select", "--policies", "www/policies/overtake-rl.safetensors,"], &["--policies", "empty entry"]),
+    case(
+        &["select", "--policies", "www/policies/overtake-rl.safetensors", "--scenarios", "0"],
+        &["--scenarios", "0"],
+    ),
     case(
         &["train", "--out", "{tmp}/p.safetensors", "--failure-penalty", "NaN"],
         &["--failure-penalty", "NaN"],

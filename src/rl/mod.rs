@@ -25,6 +25,7 @@ mod sorted_header;
 pub mod spec;
 pub mod synthetic;
 pub mod training;
+pub mod validation;
 
 pub use checkpoint::Checkpoint;
 pub use env::{Env, StepInfo, Transition};

@@ -31,6 +31,8 @@ mod run;
 #[cfg(not(target_arch = "wasm32"))]
 mod runtime;
 #[cfg(not(target_arch = "wasm32"))]
+mod select_cmd;
+#[cfg(not(target_arch = "wasm32"))]
 mod serve;
 #[cfg(not(target_arch = "wasm32"))]
 mod soak;
@@ -62,8 +64,10 @@ commands:
                                                 the paper's Tables I-III, runtime and a sweep of DIR
   merge PARTS... [--out FILE.md] [--json]       combine the part files of --shard runs
   train [--track FILE|ID,...] [--steps N] [--envs N] [--seed N] [--threads N] --out FILE.safetensors
-      [--respawn] [--episode-steps N] [--failure-penalty X] [--log FILE.jsonl] [--json]
-                                                train the RL behaviour selector with PPO
+      [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] [--log FILE.jsonl]
+      [--json]                                  train the RL behaviour selector with PPO
+  select --policies FILE[,FILE...] [--scenarios N] [--seed N] [--threads N] [--json]
+                                                rank policies on our own tracks, name the best
   raceline --track FILE [--vehicle FILE] --out FILE.json
                                                 optimise the raceline, write a track file caching it
   soak --tracks DIR [--laps N] [--threads N] [--json]
@@ -90,6 +94,7 @@ fn main() {
         "reproduce" => reproduce::main(rest),
         "merge" => merge::main(rest),
         "train" => train::main(rest),
+        "select" => select_cmd::main(rest),
         "soak" => soak::main(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");

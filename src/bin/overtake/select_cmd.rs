@@ -1,0 +1,119 @@
+//! `overtake select --policies FILE[,FILE…] [--scenarios N] [--seed N] [--threads N] [--json]`:
+//! runs each policy's RL campaigns on the validation sets of our own training tracks
+//! (`rl::validation::VALIDATION_SETS`) and names the one with the fewest collisions, so a
+//! policy can be chosen among snapshots and seeds with the real circuits left unseen.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use overtake::rl::validation::{self, VALIDATION_SETS};
+use overtake::sim::campaign::{self, CampaignSpec, Row};
+use overtake::sim::{Mode, WeightSelector};
+
+use crate::args::{self, Spec};
+use crate::failure::Failure;
+use crate::output::MAX_SCENARIOS;
+use crate::{inputs, output};
+
+const SPEC: Spec = Spec { options: &["policies", "scenarios", "seed", "threads"], flags: &["json"] };
+
+/// Scenarios per set by default: 300 per policy in all, about 50 s on 2 cores.
+const DEFAULT_SCENARIOS: usize = 100;
+/// The campaigns' seed by default; any other than the evaluation's 1 would do, this one keeps
+/// the validation scenarios apart from the reported ones.
+const DEFAULT_SEED: u64 = 7;
+
+/// Runs `overtake select` with the arguments after the subcommand name.
+pub fn main(argv: &[String]) -> Result<(), Failure> {
+    let parsed = args::parse("select", argv, &SPEC)?;
+    let list = parsed.value("policies").ok_or("select: --policies FILE[,FILE...] is required")?;
+    let scenarios =
+        parsed.parse_within("select", "scenarios", DEFAULT_SCENARIOS, 1..=MAX_SCENARIOS, "a whole number")?;
+    let seed: u64 = parsed.parse_or("seed", DEFAULT_SEED, "a whole number")?;
+    let threads = output::threads(&parsed, "select")?;
+    // Every checkpoint is read and checked before any campaign runs.
+    let paths: Vec<&str> = list.split(',').map(str::trim).collect();
+    if paths.iter().any(|p| p.is_empty()) {
+        return Err(Failure::usage(format!("select: --policies `{list}` has an empty entry")));
+    }
+    let mut policies: Vec<(String, String, Arc<dyn WeightSelector>)> = Vec::new();
+    for path in paths {
+        let bytes = std::fs::read(path)
+            .map_err(|e| Failure::usage(format!("select: --policies entry {path}: {e}")))?;
+        let selector = overtake::rl::PolicySelector::from_bytes(&bytes, path)
+            .map_err(|e| Failure::usage(format!("select: --policies entry {path}: {e}")))?;
+        policies.push((path.to_owned(), inputs::hash_bytes(&bytes), Arc::new(selector)));
+    }
+    let mut setups = Vec::new();
+    for set in VALIDATION_SETS {
+        let (id, track) = inputs::track_by_path_or_id(set.track, "select")?;
+        setups.push(inputs::setup(&id, track, "select")?);
+    }
+    let started = Instant::now();
+    let mut results: Vec<Vec<Row>> = Vec::new();
+    for (path, _, selector) in &policies {
+        let mut rows = Vec::new();
+        for (set, setup) in VALIDATION_SETS.iter().zip(&setups) {
+            let spec =
+                CampaignSpec { scenarios, seed, opponent: set.opponent, modes: vec![Mode::Rl], threads };
+            let outcomes = campaign::run_with(setup, &spec, Some(selector))
+                .map_err(|e| Failure::runtime(format!("select: {path}: {e}")))?;
+            rows.push(campaign::row(&Mode::Rl, &outcomes[0]));
+        }
+        results.push(rows);
+    }
+    let scores: Vec<validation::Score> = results.iter().map(|rows| validation::score(rows)).collect();
+    let best = validation::best(&scores).ok_or("select: --policies names no checkpoint")?;
+    let wall_s = started.elapsed().as_secs_f64();
+    if parsed.flag("json") {
+        let sets: Vec<_> = VALIDATION_SETS
+            .iter()
+            .map(|s| serde_json::json!({ "track": s.track, "opponent": s.opponent.name() }))
+            .collect();
+        let entries: Vec<_> = policies
+            .iter()
+            .zip(&results)
+            .zip(&scores)
+            .map(|(((path, hash, _), rows), score)| {
+                serde_json::json!({
+                    "policy": path,
+                    "hash": hash,
+                    "rows": rows,
+                    "mean_collision_pct": score.mean_collision_pct,
+                    "mean_overtake_time_s": score.mean_overtake_time_s,
+                })
+            })
+            .collect();
+        let out = serde_json::json!({
+            "sets": sets,
+            "scenarios": scenarios,
+            "seed": seed,
+            "threads": threads,
+            "policies": entries,
+            "selected": policies[best].0,
+            "wall_s": wall_s,
+        });
+        println!("{out}");
+    } else {
+        let heads: Vec<String> =
+            VALIDATION_SETS.iter().map(|s| format!("{} {}", s.track, s.opponent.name())).collect();
+        println!(
+            "{scenarios} scenarios per set, seed {seed}; each set: collision %, overtake time s, overtakes/lap"
+        );
+        println!("| policy | {} | mean collision % |", heads.join(" | "));
+        println!("|---|{}---|", "---|".repeat(heads.len()));
+        for (((path, _, _), rows), score) in policies.iter().zip(&results).zip(&scores) {
+            let cells: Vec<String> = rows
+                .iter()
+                .map(|r| {
+                    let time = r.mean_overtake_time_s.map_or_else(|| "–".to_owned(), |t| format!("{t:.1}"));
+                    format!("{:.1}, {time}, {:.2}", r.collision_rate, r.overtakes_per_lap)
+                })
+                .collect();
+            println!("| {path} | {} | {:.1} |", cells.join(" | "), score.mean_collision_pct);
+        }
+        println!("selected: {}", policies[best].0);
+        println!("wall time {wall_s:.1} s on {threads} threads");
+    }
+    Ok(())
+}

@@ -1,0 +1,39 @@
+//! `overtake select` keeps its contract: one entry per policy with its RL rows on the
+//! validation sets, and `selected` the policy with the lowest mean collision rate.
+#![cfg(not(target_arch = "wasm32"))] // spawns the binary: native only
+
+use std::process::Command;
+
+#[test]
+fn select_scores_each_policy_on_every_validation_set_and_names_the_least_colliding() {
+    // The shipped policy twice: equal scores, so the tie goes to the first entry, and the two
+    // entries must agree exactly (the campaigns are deterministic).
+    let shipped = "www/policies/overtake-rl.safetensors";
+    let out = Command::new(env!("CARGO_BIN_EXE_overtake"))
+        .args(["select", "--policies", &format!("{shipped},./{shipped}"), "--scenarios", "3"])
+        .args(["--threads", "2", "--json"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let sets: Vec<String> = json["sets"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| format!("{} {}", s["track"].as_str().unwrap(), s["opponent"].as_str().unwrap()))
+        .collect();
+    assert_eq!(sets, ["braking_park raceline", "braking_park reactive", "training_park raceline"]);
+    let policies = json["policies"].as_array().unwrap();
+    assert_eq!(policies.len(), 2);
+    for entry in policies {
+        let rows = entry["rows"].as_array().unwrap();
+        assert_eq!(rows.len(), 3);
+        assert!(rows.iter().all(|r| r["mode"] == "rl" && r["scenarios"] == 3));
+        let mean = rows.iter().map(|r| r["collision_rate"].as_f64().unwrap()).sum::<f64>() / 3.0;
+        assert!((entry["mean_collision_pct"].as_f64().unwrap() - mean).abs() < 1e-9, "{entry}");
+    }
+    assert_eq!(policies[0]["rows"], policies[1]["rows"]);
+    assert_eq!(policies[0]["hash"], policies[1]["hash"]);
+    assert_eq!(json["selected"], shipped);
+}
