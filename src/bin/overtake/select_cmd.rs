@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use overtake::rl::validation::{self, VALIDATION_SETS};
 use overtake::sim::campaign::{self, CampaignSpec, Row};
-use overtake::sim::{Mode, WeightSelector};
+use overtake::sim::{Mode, Setup, WeightSelector};
 
 use crate::args::{self, Spec};
 use crate::failure::Failure;
@@ -44,10 +44,18 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             .map_err(|e| Failure::usage(format!("select: --policies entry {path}: {e}")))?;
         policies.push((path.to_owned(), inputs::hash_bytes(&bytes), Arc::new(selector)));
     }
-    let mut setups = Vec::new();
-    for set in VALIDATION_SETS {
-        let (id, track) = inputs::track_by_path_or_id(set.track, "select")?;
-        setups.push(inputs::setup(&id, track, "select")?);
+    // One setup per track: two sets share Braking Park, and a setup costs a speed profile.
+    let mut setups: Vec<Arc<Setup>> = Vec::new();
+    for (i, set) in VALIDATION_SETS.iter().enumerate() {
+        let earlier = VALIDATION_SETS[..i].iter().position(|s| s.track == set.track);
+        let setup = match earlier {
+            Some(j) => Arc::clone(&setups[j]),
+            None => {
+                let (id, track) = inputs::track_by_path_or_id(set.track, "select")?;
+                inputs::setup(&id, track, "select")?
+            }
+        };
+        setups.push(setup);
     }
     let started = Instant::now();
     let mut results: Vec<Vec<Row>> = Vec::new();

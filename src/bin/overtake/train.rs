@@ -57,10 +57,10 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         0.0..=MAX_FAILURE_PENALTY,
         "a number",
     )?;
-    let save_every: Option<u64> = match parsed.value("save-every") {
-        None => None,
-        Some(_) => Some(parsed.parse_within("train", "save-every", 0, 1..=MAX_STEPS, "a whole number")?),
-    };
+    let save_every: Option<u64> = parsed
+        .value("save-every")
+        .map(|_| parsed.parse_within("train", "save-every", 1, 1..=MAX_STEPS, "a whole number"))
+        .transpose()?;
     let mut setups = Vec::new();
     let mut ids = Vec::new();
     // By default the project's own tracks (`rl::training::TRAINING_TRACKS`); the real circuits
@@ -85,8 +85,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let mut session =
         RaceSession::new(&setups, &training).map_err(|e| Failure::runtime(format!("train: {e}")))?;
     let mut snapshots = Vec::new();
-    let mut next_snapshot = save_every.unwrap_or(u64::MAX);
     while !session.done() {
+        let before = session.env_steps();
         let update = session.update().map_err(|e| Failure::runtime(format!("train: {e}")))?;
         if let Err(e) = update.write_json_line(&mut log) {
             write_error.get_or_insert(e);
@@ -96,17 +96,16 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         }
         // An update takes envs × n_steps env steps, so a snapshot falls at the first update
         // boundary at or past each multiple of N, and the final checkpoint is `--out` itself.
-        if let Some(every) = save_every {
-            let steps = session.env_steps();
-            if steps >= next_snapshot && !session.done() {
-                let path = snapshot_path(out, steps);
-                let bytes =
-                    session.checkpoint_bytes().map_err(|e| Failure::runtime(format!("train: {e}")))?;
-                std::fs::write(&path, bytes)
-                    .map_err(|e| Failure::runtime(format!("train: --save-every {}: {e}", path.display())))?;
-                snapshots.push(path.display().to_string());
-                next_snapshot = (steps / every + 1) * every;
-            }
+        let steps = session.env_steps();
+        if let Some(every) = save_every
+            && before / every < steps / every
+            && !session.done()
+        {
+            let path = snapshot_path(out, steps);
+            let bytes = session.checkpoint_bytes().map_err(|e| Failure::runtime(format!("train: {e}")))?;
+            std::fs::write(&path, bytes)
+                .map_err(|e| Failure::runtime(format!("train: --save-every {}: {e}", path.display())))?;
+            snapshots.push(path.display().to_string());
         }
     }
     let checkpoint = session.into_checkpoint();
