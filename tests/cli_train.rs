@@ -1,5 +1,6 @@
 //! `overtake train` keeps its contract: the JSON summary, the checkpoint at `--out`, and with
-//! `--save-every` the snapshots it names, each a checkpoint of the policy at that step.
+//! `--save-every` the snapshots it names, each a checkpoint of the policy at that step; `--init`
+//! fine-tunes a checkpoint.
 #![cfg(not(target_arch = "wasm32"))] // spawns the binary: native only
 
 use std::process::Command;
@@ -62,5 +63,54 @@ fn save_every_writes_a_loadable_snapshot_at_each_crossed_multiple_and_leaves_the
         .unwrap();
     assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
     assert_eq!(std::fs::read(&plain).unwrap(), std::fs::read(&out).unwrap());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn init_fine_tunes_a_checkpoint_and_names_it_in_the_summary() {
+    let dir = std::env::temp_dir().join(format!("overtake-train-init-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let train = |out: &std::path::Path, extra: &[&str]| {
+        let run = Command::new(env!("CARGO_BIN_EXE_overtake"))
+            .args(["train", "--track", "oval", "--steps", "512", "--envs", "2", "--threads", "1", "--json"])
+            .args(extra)
+            .arg("--out")
+            .arg(out)
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        serde_json::from_slice::<serde_json::Value>(&run.stdout).unwrap()
+    };
+    let base = dir.join("base.safetensors");
+    let summary = train(&base, &[]);
+    assert!(summary["init"].is_null());
+    assert_eq!(summary["learning_rate"], 3e-4);
+    let tuned = dir.join("tuned.safetensors");
+    let base_arg = base.display().to_string();
+    let summary = train(&tuned, &["--init", &base_arg, "--learning-rate", "1e-4"]);
+    assert_eq!(summary["init"]["path"], base_arg.as_str());
+    assert_eq!(summary["init"]["env_steps"], 512);
+    assert_eq!(summary["init"]["hash"].as_str().unwrap().len(), 16);
+    assert_eq!(summary["learning_rate"], 1e-4);
+    let load =
+        |path: &std::path::Path| Checkpoint::from_bytes_unchecked(&std::fs::read(path).unwrap()).unwrap();
+    let (base, tuned_checkpoint) = (load(&base), load(&tuned));
+    // The fine-tune counts its own steps, keeps the network and library, and moved the weights.
+    assert_eq!(tuned_checkpoint.env_steps, 512);
+    assert_eq!(tuned_checkpoint.action_library, base.action_library);
+    assert_eq!(tuned_checkpoint.ppo.as_ref().unwrap().learning_rate, 1e-4);
+    let params = |c: &Checkpoint| c.policy.named_params().unwrap();
+    let (before, after) = (params(&base), params(&tuned_checkpoint));
+    assert_eq!(before.len(), after.len());
+    assert_ne!(before, after);
+    // It starts from the checkpoint's weights: one update moves them far less than another
+    // seed's fresh run of the same length is from them.
+    let other = dir.join("other.safetensors");
+    train(&other, &["--seed", "2"]);
+    let distance = |x: &[overtake::rl::policy::NamedParam], y: &[overtake::rl::policy::NamedParam]| -> f32 {
+        x.iter().zip(y).flat_map(|((_, _, a), (_, _, b))| a.iter().zip(b).map(|(p, q)| (p - q).abs())).sum()
+    };
+    let (moved, apart) = (distance(&before, &after), distance(&before, &params(&load(&other))));
+    assert!(moved < 0.25 * apart, "fine-tune moved {moved}, another seed is {apart} away");
     std::fs::remove_dir_all(&dir).unwrap();
 }

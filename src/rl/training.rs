@@ -93,6 +93,38 @@ impl RaceSession {
     /// The envs, policy and optimiser of `training` on `setups` (the training tracks); a bad
     /// config (0 envs, steps or epochs) is an [`RlError::InvalidConfig`] naming it.
     pub fn new(setups: &[Arc<Setup>], training: &RaceTraining) -> Result<RaceSession, RlError> {
+        let actions = training.env.library.len();
+        let policy = Policy::new(RACE_SPEC, actions, training.policy.clone(), training.ppo.seed)?;
+        RaceSession::with_policy(setups, training, policy)
+    }
+
+    /// As [`RaceSession::new`], but the policy starts from `init`'s weights and network sizes
+    /// (a fine-tune; the optimiser starts afresh, and the new checkpoint counts only this run's
+    /// env steps). `init` must read [`RACE_SPEC`] observations and carry the same action library
+    /// as `training`, or the error names the field and both values.
+    pub fn starting_from(
+        setups: &[Arc<Setup>],
+        training: &RaceTraining,
+        init: Checkpoint,
+    ) -> Result<RaceSession, RlError> {
+        init.check(&RACE_SPEC, training.env.library.len())?;
+        let library = serde_json::to_string(&training.env.library)
+            .map_err(|e| RlError::InvalidConfig(format!("action library: {e}")))?;
+        if init.action_library != library {
+            return Err(RlError::Mismatch {
+                field: "action_library".to_owned(),
+                expected: library,
+                found: init.action_library,
+            });
+        }
+        RaceSession::with_policy(setups, training, init.policy)
+    }
+
+    fn with_policy(
+        setups: &[Arc<Setup>],
+        training: &RaceTraining,
+        policy: Policy,
+    ) -> Result<RaceSession, RlError> {
         if training.envs == 0 {
             return Err(RlError::InvalidConfig("envs is 0, must be at least 1".to_owned()));
         }
@@ -100,8 +132,6 @@ impl RaceSession {
             .map(|_| RaceEnv::new(setups.to_vec(), training.env.clone()))
             .collect::<Result<Vec<_>, String>>()
             .map_err(RlError::InvalidConfig)?;
-        let actions = training.env.library.len();
-        let policy = Policy::new(RACE_SPEC, actions, training.policy.clone(), training.ppo.seed)?;
         let trainer = Trainer::new(envs, policy, training.ppo.clone())?;
         let library = serde_json::to_string(&training.env.library)
             .map_err(|e| RlError::InvalidConfig(format!("action library: {e}")))?;
@@ -187,6 +217,45 @@ mod tests {
         session.update().unwrap();
         assert!(session.done());
         assert_eq!(session.into_checkpoint().env_steps, 64);
+    }
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn a_session_started_from_a_checkpoint_has_its_weights_and_rejects_another_library() {
+        let setups = training_setups().unwrap();
+        let mut training = RaceTraining::browser(5, 32);
+        training.ppo.n_steps = 16;
+        training.ppo.minibatch_size = 16;
+        training.ppo.epochs = 1;
+        let mut first = RaceSession::new(&setups, &training).unwrap();
+        first.update().unwrap();
+        let trained = first.into_checkpoint();
+        let weights = |c: &Checkpoint| c.policy.named_params().unwrap();
+        // Another seed: fresh weights would differ, so equal ones come from the checkpoint.
+        training.ppo.seed = 6;
+        let bytes = trained.to_bytes().unwrap();
+        let fresh = RaceSession::new(&setups, &training).unwrap().into_checkpoint();
+        assert_ne!(weights(&fresh), weights(&trained));
+        let tuned =
+            RaceSession::starting_from(&setups, &training, Checkpoint::from_bytes_unchecked(&bytes).unwrap())
+                .unwrap();
+        assert_eq!(tuned.env_steps(), 0);
+        assert_eq!(weights(&tuned.into_checkpoint()), weights(&trained));
+
+        training.env.library.truncate(2);
+        let err =
+            RaceSession::starting_from(&setups, &training, Checkpoint::from_bytes_unchecked(&bytes).unwrap())
+                .err()
+                .unwrap()
+                .to_string();
+        assert!(err.contains("actions is 3 in the checkpoint, expected 2"), "{err}");
+        training.env.library = RaceTraining::browser(5, 32).env.library;
+        training.env.library.swap(0, 1);
+        let err =
+            RaceSession::starting_from(&setups, &training, Checkpoint::from_bytes_unchecked(&bytes).unwrap())
+                .err()
+                .unwrap()
+                .to_string();
+        assert!(err.contains("action_library is"), "{err}");
     }
 
     #[wasm_bindgen_test(unsupported = test)]

@@ -1,13 +1,17 @@
 //! `overtake train --track FILE|ID[,…] [--steps N] [--envs N] [--seed N] [--threads N]
-//! [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] --out FILE.safetensors
-//! [--log FILE.jsonl] [--json]`: trains the RL behaviour selector with PPO on the given tracks
-//! (default: the project's own training tracks) and writes the checkpoint, and with
-//! `--save-every` a snapshot `FILE-<env steps>.safetensors` each time another N env steps are done.
+//! [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] [--init FILE]
+//! [--learning-rate X] --out FILE.safetensors [--log FILE.jsonl] [--json]`: trains the RL
+//! behaviour selector with PPO on the given tracks (default: the project's own training tracks)
+//! and writes the checkpoint, and with `--save-every` a snapshot `FILE-<env steps>.safetensors`
+//! each time another N env steps are done. `--init` fine-tunes a checkpoint instead of starting
+//! from fresh weights.
 
 use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
 
+use overtake::rl::checkpoint::Checkpoint;
+use overtake::rl::observation::RACE_SPEC;
 use overtake::rl::training::{RaceSession, RaceTraining};
 
 use crate::args::{self, Spec};
@@ -26,6 +30,8 @@ const SPEC: Spec = Spec {
         "episode-steps",
         "failure-penalty",
         "save-every",
+        "init",
+        "learning-rate",
     ],
     flags: &["json", "respawn"],
 };
@@ -36,6 +42,8 @@ const DEFAULT_STEPS: u64 = 300_000;
 /// Largest failure penalty accepted: a hundred times the success reward's default is far past
 /// any useful value, and keeps the returns (and the value loss) finite.
 const MAX_FAILURE_PENALTY: f64 = 100.0;
+/// Largest Adam learning rate accepted: far above any that trains this network stably.
+const MAX_LEARNING_RATE: f64 = 0.1;
 /// Most environment steps accepted.
 const MAX_STEPS: u64 = 1_000_000_000;
 
@@ -61,6 +69,14 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         .value("save-every")
         .map(|_| parsed.parse_within("train", "save-every", 1, 1..=MAX_STEPS, "a whole number"))
         .transpose()?;
+    training.ppo.learning_rate = parsed.parse_within(
+        "train",
+        "learning-rate",
+        training.ppo.learning_rate,
+        1e-9..=MAX_LEARNING_RATE,
+        "a number",
+    )?;
+    let init = parsed.value("init").map(|path| read_init(path, &training)).transpose()?;
     let mut setups = Vec::new();
     let mut ids = Vec::new();
     // By default the project's own tracks (`rl::training::TRAINING_TRACKS`); the real circuits
@@ -82,8 +98,16 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let started = Instant::now();
     let json = parsed.flag("json");
     let mut write_error = None;
-    let mut session =
-        RaceSession::new(&setups, &training).map_err(|e| Failure::runtime(format!("train: {e}")))?;
+    let mut init_summary = serde_json::Value::Null;
+    let mut session = match init {
+        Some((path, hash, checkpoint)) => {
+            init_summary =
+                serde_json::json!({ "path": path, "hash": hash, "env_steps": checkpoint.env_steps });
+            RaceSession::starting_from(&setups, &training, checkpoint)
+                .map_err(|e| Failure::usage(format!("train: --init {path}: {e}")))
+        }
+        None => RaceSession::new(&setups, &training).map_err(|e| Failure::runtime(format!("train: {e}"))),
+    }?;
     let mut snapshots = Vec::new();
     while !session.done() {
         let before = session.env_steps();
@@ -129,12 +153,27 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "failure_penalty": failure,
             "wall_s": wall_s,
             "snapshots": snapshots,
+            "init": init_summary,
+            "learning_rate": training.ppo.learning_rate,
         });
         println!("{summary}");
     } else {
         println!("trained {} steps on {} in {wall_s:.0} s: {out}", checkpoint.env_steps, ids.join(", "));
     }
     Ok(())
+}
+
+/// The `--init` checkpoint at `path`, its hash, and the checkpoint, checked against the race
+/// observation spec and `training`'s action count (the library itself is checked by
+/// [`RaceSession::starting_from`]).
+fn read_init(
+    path: &str,
+    training: &overtake::rl::training::RaceTraining,
+) -> Result<(String, String, Checkpoint), Failure> {
+    let bytes = std::fs::read(path).map_err(|e| Failure::usage(format!("train: --init {path}: {e}")))?;
+    let checkpoint = Checkpoint::from_bytes(&bytes, &RACE_SPEC, training.env.library.len())
+        .map_err(|e| Failure::usage(format!("train: --init {path}: {e}")))?;
+    Ok((path.to_owned(), inputs::hash_bytes(&bytes), checkpoint))
 }
 
 /// `FILE.safetensors` → `FILE-<steps>.safetensors`, next to it.
