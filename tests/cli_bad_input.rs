@@ -177,8 +177,26 @@ const CASES: &[Case] = &[
     case(&["train", "--out", "{tmp}/p.safetensors", "--failure-penalty", "-1"], &["--failure-penalty", "-1"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--save-every", "0"], &["--save-every", "0"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--save-every", "often"], &["--save-every", "often"]),
+    case(
+        &["train", "--out", "{tmp}/p.safetensors", "--init", "{tmp}/missing.safetensors"],
+        &["--init", "missing"],
+    ),
+    case(
+        &["train", "--out", "{tmp}/p.safetensors", "--init", "{tmp}/garbage.bin"],
+        &["--init", "garbage.bin"],
+    ),
+    case(&["train", "--out", "{tmp}/p.safetensors", "--learning-rate", "0"], &["--learning-rate", "0"]),
+    case(&["train", "--out", "{tmp}/p.safetensors", "--learning-rate", "fast"], &["--learning-rate", "fast"]),
     // select
     case(&["select"], &["--policies", "required"]),
+    case(
+        &["select", "--policies", "www/policies/overtake-rl.safetensors", "--max-time-ratio", "0"],
+        &["--max-time-ratio", "0"],
+    ),
+    case(
+        &["select", "--policies", "www/policies/overtake-rl.safetensors", "--max-time-ratio", "fast"],
+        &["--max-time-ratio", "fast"],
+    ),
     case(&["select", "--policies", "Cargo.toml"], &["--policies", "Cargo.toml"]),
     case(&["select", "--policies", "{tmp}/missing.safetensors"], &["--policies", "missing.safetensors"]),
     case(&["select", "--policies", "www/policies/overtake-rl.safetensors,"], &["--policies", "empty entry"]),

@@ -37,3 +37,40 @@ fn select_scores_each_policy_on_every_validation_set_and_names_the_least_collidi
     assert_eq!(policies[0]["hash"], policies[1]["hash"]);
     assert_eq!(json["selected"], shipped);
 }
+
+#[test]
+fn a_time_bound_runs_nr_as_the_baseline_and_leaves_out_the_slower_policies() {
+    let shipped = "www/policies/overtake-rl.safetensors";
+    let select = |bound: f64| -> serde_json::Value {
+        let out = Command::new(env!("CARGO_BIN_EXE_overtake"))
+            .args(["select", "--policies", shipped, "--scenarios", "4", "--threads", "2", "--json"])
+            .args(["--max-time-ratio", &bound.to_string()])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let json = select(100.0);
+    let baseline = json["baseline"]["rows"].as_array().unwrap();
+    assert_eq!(baseline.len(), 3);
+    assert!(baseline.iter().all(|r| r["mode"] == "nr" && r["scenarios"] == 4));
+    let entry = &json["policies"][0];
+    let time = |r: &serde_json::Value| r["mean_overtake_time_s"].as_f64();
+    let per_set: Vec<f64> = entry["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(baseline)
+        .filter_map(|(rl, nr)| Some(time(rl)? / time(nr)?))
+        .collect();
+    assert!(!per_set.is_empty(), "no set with overtakes in both rows: {json}");
+    let ratio = entry["time_ratio"].as_f64().unwrap();
+    assert!((ratio - per_set.iter().sum::<f64>() / per_set.len() as f64).abs() < 1e-12, "{json}");
+    assert_eq!(json["selected"], shipped);
+    assert_eq!(json["max_time_ratio"], 100.0);
+    // Just under its own ratio, the only policy is too slow, so none is selected.
+    let json = select(ratio * 0.99);
+    assert!(json["selected"].is_null(), "{json}");
+    assert_eq!(json["policies"][0]["time_ratio"].as_f64(), Some(ratio));
+}

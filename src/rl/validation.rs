@@ -54,6 +54,28 @@ pub fn best(scores: &[Score]) -> Option<usize> {
     })
 }
 
+/// A policy's mean overtake time as a multiple of a baseline's on the same sets: the mean, over
+/// the sets where both overtook, of the ratio of their mean overtake times (`None` if there is
+/// no such set). `rows` and `baseline` hold one row per set, in the same order.
+pub fn time_ratio(rows: &[Row], baseline: &[Row]) -> Option<f64> {
+    let ratios: Vec<f64> = rows
+        .iter()
+        .zip(baseline)
+        .filter_map(|(r, b)| Some(r.mean_overtake_time_s? / b.mean_overtake_time_s?))
+        .collect();
+    (!ratios.is_empty()).then(|| ratios.iter().sum::<f64>() / ratios.len() as f64)
+}
+
+/// As [`best`], among the policies whose time ratio (see [`time_ratio`]) is at most
+/// `max_ratio`; `None` if none is (a policy without a ratio never is).
+pub fn best_within(scores: &[Score], ratios: &[Option<f64>], max_ratio: f64) -> Option<usize> {
+    let within: Vec<usize> = (0..scores.len())
+        .filter(|&i| ratios.get(i).copied().flatten().is_some_and(|r| r <= max_ratio))
+        .collect();
+    let picked: Vec<Score> = within.iter().map(|&i| scores[i]).collect();
+    best(&picked).map(|k| within[k])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -90,5 +112,24 @@ mod tests {
         assert_eq!(best(&[s(4.7, None), s(4.7, Some(90.0))]), Some(1));
         assert_eq!(best(&[s(4.7, Some(41.0)), s(4.7, Some(41.0))]), Some(0));
         assert_eq!(best(&[]), None);
+    }
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn a_time_ratio_averages_the_sets_where_both_overtook() {
+        let nr = [row(0.0, Some(80.0)), row(0.0, Some(50.0)), row(0.0, None)];
+        let rl = [row(4.0, Some(40.0)), row(3.0, Some(40.0)), row(8.0, Some(30.0))];
+        assert_eq!(time_ratio(&rl, &nr), Some((0.5 + 0.8) / 2.0));
+        assert_eq!(time_ratio(&[row(1.0, None)], &[row(0.0, Some(50.0))]), None);
+    }
+
+    #[wasm_bindgen_test(unsupported = test)]
+    fn the_best_within_a_time_bound_collides_least_among_the_fast_enough() {
+        let s = |c| Score { mean_collision_pct: c, mean_overtake_time_s: Some(40.0) };
+        let scores = [s(1.0), s(3.0), s(4.0), s(2.0)];
+        let ratios = [Some(0.9), Some(0.7), Some(0.6), None];
+        assert_eq!(best_within(&scores, &ratios, 0.75), Some(1));
+        assert_eq!(best_within(&scores, &ratios, 0.6), Some(2));
+        assert_eq!(best_within(&scores, &ratios, 1.0), Some(0));
+        assert_eq!(best_within(&scores, &ratios, 0.5), None);
     }
 }

@@ -64,9 +64,11 @@ commands:
                                                 the paper's Tables I-III, runtime and a sweep of DIR
   merge PARTS... [--out FILE.md] [--json]       combine the part files of --shard runs
   train [--track FILE|ID,...] [--steps N] [--envs N] [--seed N] [--threads N] --out FILE.safetensors
-      [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] [--log FILE.jsonl]
-      [--json]                                  train the RL behaviour selector with PPO
-  select --policies FILE[,FILE...] [--scenarios N] [--seed N] [--threads N] [--json]
+      [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] [--init FILE]
+      [--learning-rate X] [--log FILE.jsonl] [--json]
+                                                train the RL behaviour selector with PPO
+  select --policies FILE[,FILE...] [--scenarios N] [--seed N] [--threads N]
+      [--max-time-ratio R] [--json]
                                                 rank policies on our own tracks, name the best
   raceline --track FILE [--vehicle FILE] --out FILE.json
                                                 optimise the raceline, write a track file caching it

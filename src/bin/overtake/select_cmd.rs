@@ -1,7 +1,9 @@
-//! `overtake select --policies FILE[,FILE…] [--scenarios N] [--seed N] [--threads N] [--json]`:
-//! runs each policy's RL campaigns on the validation sets of our own training tracks
-//! (`rl::validation::VALIDATION_SETS`) and names the one with the fewest collisions, so a
-//! policy can be chosen among snapshots and seeds with the real circuits left unseen.
+//! `overtake select --policies FILE[,FILE…] [--scenarios N] [--seed N] [--threads N]
+//! [--max-time-ratio R] [--json]`: runs each policy's RL campaigns on the validation sets of our
+//! own training tracks (`rl::validation::VALIDATION_SETS`) and names the one with the fewest
+//! collisions, so a policy can be chosen among snapshots and seeds with the real circuits left
+//! unseen. With `--max-time-ratio`, NR runs the same sets as a baseline and only policies whose
+//! overtakes take at most R × NR's time are eligible.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -15,7 +17,8 @@ use crate::failure::Failure;
 use crate::output::MAX_SCENARIOS;
 use crate::{inputs, output};
 
-const SPEC: Spec = Spec { options: &["policies", "scenarios", "seed", "threads"], flags: &["json"] };
+const SPEC: Spec =
+    Spec { options: &["policies", "scenarios", "seed", "threads", "max-time-ratio"], flags: &["json"] };
 
 /// Scenarios per set by default: 300 per policy in all, about 50 s on 2 cores.
 const DEFAULT_SCENARIOS: usize = 100;
@@ -31,6 +34,10 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         parsed.parse_within("select", "scenarios", DEFAULT_SCENARIOS, 1..=MAX_SCENARIOS, "a whole number")?;
     let seed: u64 = parsed.parse_or("seed", DEFAULT_SEED, "a whole number")?;
     let threads = output::threads(&parsed, "select")?;
+    let max_ratio: Option<f64> = parsed
+        .value("max-time-ratio")
+        .map(|_| parsed.parse_within("select", "max-time-ratio", 1.0, 0.01..=100.0, "a number"))
+        .transpose()?;
     // Every checkpoint is read and checked before any campaign runs.
     let paths: Vec<&str> = list.split(',').map(str::trim).collect();
     if paths.iter().any(|p| p.is_empty()) {
@@ -58,20 +65,32 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         setups.push(setup);
     }
     let started = Instant::now();
-    let mut results: Vec<Vec<Row>> = Vec::new();
-    for (path, _, selector) in &policies {
+    // The rows of one mode (with its selector, for RL) on every validation set.
+    let rows_of = |mode: Mode, selector: Option<&Arc<dyn WeightSelector>>, name: &str| {
         let mut rows = Vec::new();
         for (set, setup) in VALIDATION_SETS.iter().zip(&setups) {
-            let spec =
-                CampaignSpec { scenarios, seed, opponent: set.opponent, modes: vec![Mode::Rl], threads };
-            let outcomes = campaign::run_with(setup, &spec, Some(selector))
-                .map_err(|e| Failure::runtime(format!("select: {path}: {e}")))?;
-            rows.push(campaign::row(&Mode::Rl, &outcomes[0]));
+            let spec = CampaignSpec { scenarios, seed, opponent: set.opponent, modes: vec![mode], threads };
+            let outcomes = campaign::run_with(setup, &spec, selector)
+                .map_err(|e| Failure::runtime(format!("select: {name}: {e}")))?;
+            rows.push(campaign::row(&mode, &outcomes[0]));
         }
-        results.push(rows);
+        Ok::<Vec<Row>, Failure>(rows)
+    };
+    let mut results: Vec<Vec<Row>> = Vec::new();
+    for (path, _, selector) in &policies {
+        results.push(rows_of(Mode::Rl, Some(selector), path)?);
     }
     let scores: Vec<validation::Score> = results.iter().map(|rows| validation::score(rows)).collect();
-    let best = validation::best(&scores).ok_or("select: --policies names no checkpoint")?;
+    let baseline = max_ratio.map(|_| rows_of(Mode::Nr, None, "NR baseline")).transpose()?;
+    let ratios: Vec<Option<f64>> = results
+        .iter()
+        .map(|rows| baseline.as_ref().and_then(|nr| validation::time_ratio(rows, nr)))
+        .collect();
+    let best = match max_ratio {
+        Some(max) => validation::best_within(&scores, &ratios, max),
+        None => Some(validation::best(&scores).ok_or("select: --policies names no checkpoint")?),
+    };
+    let selected = best.map(|b| policies[b].0.clone());
     let wall_s = started.elapsed().as_secs_f64();
     if parsed.flag("json") {
         let sets: Vec<_> = VALIDATION_SETS
@@ -82,13 +101,15 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             .iter()
             .zip(&results)
             .zip(&scores)
-            .map(|(((path, hash, _), rows), score)| {
+            .zip(&ratios)
+            .map(|((((path, hash, _), rows), score), ratio)| {
                 serde_json::json!({
                     "policy": path,
                     "hash": hash,
                     "rows": rows,
                     "mean_collision_pct": score.mean_collision_pct,
                     "mean_overtake_time_s": score.mean_overtake_time_s,
+                    "time_ratio": ratio,
                 })
             })
             .collect();
@@ -98,7 +119,9 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "seed": seed,
             "threads": threads,
             "policies": entries,
-            "selected": policies[best].0,
+            "selected": selected,
+            "max_time_ratio": max_ratio,
+            "baseline": baseline.as_ref().map(|rows| serde_json::json!({ "mode": "nr", "rows": rows })),
             "wall_s": wall_s,
         });
         println!("{out}");
@@ -108,9 +131,9 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         println!(
             "{scenarios} scenarios per set, seed {seed}; each set: collision %, overtake time s, overtakes/lap"
         );
-        println!("| policy | {} | mean collision % |", heads.join(" | "));
-        println!("|---|{}---|", "---|".repeat(heads.len()));
-        for (((path, _, _), rows), score) in policies.iter().zip(&results).zip(&scores) {
+        println!("| policy | {} | mean collision % | time / NR |", heads.join(" | "));
+        println!("|---|{}---|---|", "---|".repeat(heads.len()));
+        let cells = |rows: &[Row]| -> String {
             let cells: Vec<String> = rows
                 .iter()
                 .map(|r| {
@@ -118,9 +141,25 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
                     format!("{:.1}, {time}, {:.2}", r.collision_rate, r.overtakes_per_lap)
                 })
                 .collect();
-            println!("| {path} | {} | {:.1} |", cells.join(" | "), score.mean_collision_pct);
+            cells.join(" | ")
+        };
+        if let Some(nr) = &baseline {
+            println!(
+                "| NR (baseline) | {} | {:.1} | 1.00 |",
+                cells(nr),
+                validation::score(nr).mean_collision_pct
+            );
         }
-        println!("selected: {}", policies[best].0);
+        for ((((path, _, _), rows), score), ratio) in policies.iter().zip(&results).zip(&scores).zip(&ratios)
+        {
+            let ratio = ratio.map_or_else(|| "–".to_owned(), |r| format!("{r:.2}"));
+            println!("| {path} | {} | {:.1} | {ratio} |", cells(rows), score.mean_collision_pct);
+        }
+        match (&selected, max_ratio) {
+            (Some(path), _) => println!("selected: {path}"),
+            (None, Some(max)) => println!("selected: none (no policy within {max} x NR's overtake time)"),
+            (None, None) => {}
+        }
         println!("wall time {wall_s:.1} s on {threads} threads");
     }
     Ok(())
