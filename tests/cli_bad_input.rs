@@ -187,6 +187,14 @@ const CASES: &[Case] = &[
     ),
     case(&["train", "--out", "{tmp}/p.safetensors", "--learning-rate", "0"], &["--learning-rate", "0"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--learning-rate", "fast"], &["--learning-rate", "fast"]),
+    case(
+        &["train", "--out", "{tmp}/p.safetensors", "--closeness-penalty", "-1"],
+        &["--closeness-penalty", "-1"],
+    ),
+    case(
+        &["train", "--out", "{tmp}/p.safetensors", "--closeness-penalty", "NaN"],
+        &["--closeness-penalty", "NaN"],
+    ),
     // select
     case(&["select"], &["--policies", "required"]),
     case(

@@ -1,6 +1,6 @@
 //! `overtake train --track FILE|ID[,…] [--steps N] [--envs N] [--seed N] [--threads N]
 //! [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] [--init FILE]
-//! [--learning-rate X] --out FILE.safetensors [--log FILE.jsonl] [--json]`: trains the RL
+//! [--learning-rate X] [--closeness-penalty X] --out FILE.safetensors [--log FILE.jsonl] [--json]`: trains the RL
 //! behaviour selector with PPO on the given tracks (default: the project's own training tracks)
 //! and writes the checkpoint, and with `--save-every` a snapshot `FILE-<env steps>.safetensors`
 //! each time another N env steps are done. `--init` fine-tunes a checkpoint instead of starting
@@ -32,6 +32,7 @@ const SPEC: Spec = Spec {
         "save-every",
         "init",
         "learning-rate",
+        "closeness-penalty",
     ],
     flags: &["json", "respawn"],
 };
@@ -39,8 +40,8 @@ const SPEC: Spec = Spec {
 /// Default environment steps: a short run (a few minutes on 2 cores); the shipped policy took
 /// 2,000,000 with `--respawn` (README, training).
 const DEFAULT_STEPS: u64 = 300_000;
-/// Largest failure penalty accepted: a hundred times the success reward's default is far past
-/// any useful value, and keeps the returns (and the value loss) finite.
+/// Largest failure (and closeness) penalty accepted: a hundred times the success reward's
+/// default is far past any useful value, and keeps the returns (and the value loss) finite.
 const MAX_FAILURE_PENALTY: f64 = 100.0;
 /// Largest Adam learning rate accepted: far above any that trains this network stably.
 const MAX_LEARNING_RATE: f64 = 0.1;
@@ -62,6 +63,13 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         "train",
         "failure-penalty",
         training.env.reward.failure,
+        0.0..=MAX_FAILURE_PENALTY,
+        "a number",
+    )?;
+    let closeness = parsed.parse_within(
+        "train",
+        "closeness-penalty",
+        training.env.reward.closeness,
         0.0..=MAX_FAILURE_PENALTY,
         "a number",
     )?;
@@ -95,6 +103,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     training.env.respawn = parsed.flag("respawn");
     training.env.max_steps = episode_steps;
     training.env.reward.failure = failure;
+    training.env.reward.closeness = closeness;
     let started = Instant::now();
     let json = parsed.flag("json");
     let mut write_error = None;
@@ -151,6 +160,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "respawn": training.env.respawn,
             "episode_steps": episode_steps,
             "failure_penalty": failure,
+            "closeness_penalty": closeness,
             "wall_s": wall_s,
             "snapshots": snapshots,
             "init": init_summary,
