@@ -241,20 +241,16 @@ mod tests {
         assert_eq!(tuned.env_steps(), 0);
         assert_eq!(weights(&tuned.into_checkpoint()), weights(&trained));
 
+        let refusal = |training: &RaceTraining| {
+            let init = Checkpoint::from_bytes_unchecked(&bytes).unwrap();
+            RaceSession::starting_from(&setups, training, init).err().unwrap().to_string()
+        };
         training.env.library.truncate(2);
-        let err =
-            RaceSession::starting_from(&setups, &training, Checkpoint::from_bytes_unchecked(&bytes).unwrap())
-                .err()
-                .unwrap()
-                .to_string();
+        let err = refusal(&training);
         assert!(err.contains("actions is 3 in the checkpoint, expected 2"), "{err}");
         training.env.library = RaceTraining::browser(5, 32).env.library;
         training.env.library.swap(0, 1);
-        let err =
-            RaceSession::starting_from(&setups, &training, Checkpoint::from_bytes_unchecked(&bytes).unwrap())
-                .err()
-                .unwrap()
-                .to_string();
+        let err = refusal(&training);
         assert!(err.contains("action_library is"), "{err}");
     }
 

@@ -42,7 +42,7 @@ const SPEC: Spec = Spec {
 const DEFAULT_STEPS: u64 = 300_000;
 /// Largest failure (and closeness) penalty accepted: a hundred times the success reward's
 /// default is far past any useful value, and keeps the returns (and the value loss) finite.
-const MAX_FAILURE_PENALTY: f64 = 100.0;
+const MAX_PENALTY: f64 = 100.0;
 /// Largest Adam learning rate accepted: far above any that trains this network stably.
 const MAX_LEARNING_RATE: f64 = 0.1;
 /// Most environment steps accepted.
@@ -59,20 +59,10 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let mut training = RaceTraining::new(seed, steps);
     let episode_steps =
         parsed.parse_within("train", "episode-steps", training.env.max_steps, 1..=4000, "a whole number")?;
-    let failure = parsed.parse_within(
-        "train",
-        "failure-penalty",
-        training.env.reward.failure,
-        0.0..=MAX_FAILURE_PENALTY,
-        "a number",
-    )?;
-    let closeness = parsed.parse_within(
-        "train",
-        "closeness-penalty",
-        training.env.reward.closeness,
-        0.0..=MAX_FAILURE_PENALTY,
-        "a number",
-    )?;
+    let penalty =
+        |name: &str, default: f64| parsed.parse_within("train", name, default, 0.0..=MAX_PENALTY, "a number");
+    let failure = penalty("failure-penalty", training.env.reward.failure)?;
+    let closeness = penalty("closeness-penalty", training.env.reward.closeness)?;
     let save_every: Option<u64> = parsed
         .value("save-every")
         .map(|_| parsed.parse_within("train", "save-every", 1, 1..=MAX_STEPS, "a whole number"))
