@@ -95,7 +95,7 @@ impl RaceSession {
     pub fn new(setups: &[Arc<Setup>], training: &RaceTraining) -> Result<RaceSession, RlError> {
         let actions = training.env.library.len();
         let policy = Policy::new(RACE_SPEC, actions, training.policy.clone(), training.ppo.seed)?;
-        RaceSession::with_policy(setups, training, policy)
+        RaceSession::with_policy(setups, training, policy, library_json(training)?)
     }
 
     /// As [`RaceSession::new`], but the policy starts from `init`'s weights and network sizes
@@ -108,8 +108,7 @@ impl RaceSession {
         init: Checkpoint,
     ) -> Result<RaceSession, RlError> {
         init.check(&RACE_SPEC, training.env.library.len())?;
-        let library = serde_json::to_string(&training.env.library)
-            .map_err(|e| RlError::InvalidConfig(format!("action library: {e}")))?;
+        let library = library_json(training)?;
         if init.action_library != library {
             return Err(RlError::Mismatch {
                 field: "action_library".to_owned(),
@@ -117,13 +116,16 @@ impl RaceSession {
                 found: init.action_library,
             });
         }
-        RaceSession::with_policy(setups, training, init.policy)
+        RaceSession::with_policy(setups, training, init.policy, library)
     }
 
+    /// The session of `training` on `setups` with `policy`; `library` is `training`'s action
+    /// library as checkpoint JSON.
     fn with_policy(
         setups: &[Arc<Setup>],
         training: &RaceTraining,
         policy: Policy,
+        library: String,
     ) -> Result<RaceSession, RlError> {
         if training.envs == 0 {
             return Err(RlError::InvalidConfig("envs is 0, must be at least 1".to_owned()));
@@ -133,8 +135,6 @@ impl RaceSession {
             .collect::<Result<Vec<_>, String>>()
             .map_err(RlError::InvalidConfig)?;
         let trainer = Trainer::new(envs, policy, training.ppo.clone())?;
-        let library = serde_json::to_string(&training.env.library)
-            .map_err(|e| RlError::InvalidConfig(format!("action library: {e}")))?;
         Ok(RaceSession { trainer, training: training.clone(), library })
     }
 
@@ -169,6 +169,12 @@ impl RaceSession {
             env_steps,
         }
     }
+}
+
+/// `training`'s action library as the JSON a checkpoint carries.
+fn library_json(training: &RaceTraining) -> Result<String, RlError> {
+    serde_json::to_string(&training.env.library)
+        .map_err(|e| RlError::InvalidConfig(format!("action library: {e}")))
 }
 
 /// Trains on `setups` (the training tracks) and returns the checkpoint; `on_update` sees each

@@ -38,7 +38,6 @@ pub struct Score {
 
 /// The score of one policy's rows, one per validation set.
 pub fn score(rows: &[Row]) -> Score {
-    let mean = |x: &[f64]| (!x.is_empty()).then(|| x.iter().sum::<f64>() / x.len() as f64);
     let collisions: Vec<f64> = rows.iter().map(|r| r.collision_rate).collect();
     let times: Vec<f64> = rows.iter().filter_map(|r| r.mean_overtake_time_s).collect();
     Score { mean_collision_pct: mean(&collisions).unwrap_or(0.0), mean_overtake_time_s: mean(&times) }
@@ -63,7 +62,12 @@ pub fn time_ratio(rows: &[Row], baseline: &[Row]) -> Option<f64> {
         .zip(baseline)
         .filter_map(|(r, b)| Some(r.mean_overtake_time_s? / b.mean_overtake_time_s?))
         .collect();
-    (!ratios.is_empty()).then(|| ratios.iter().sum::<f64>() / ratios.len() as f64)
+    mean(&ratios)
+}
+
+/// The mean of `x`, `None` if it is empty.
+fn mean(x: &[f64]) -> Option<f64> {
+    (!x.is_empty()).then(|| x.iter().sum::<f64>() / x.len() as f64)
 }
 
 /// As [`best`], among the policies whose time ratio (see [`time_ratio`]) is at most

@@ -76,7 +76,10 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         match (parsed.value("policy"), spec.modes.contains(&overtake::sim::Mode::Rl)) {
             (path, true) => {
                 let (bytes, name) = inputs::policy_bytes(path, "campaign")?;
-                (Some(inputs::selector(&bytes, name, "campaign")?), Some(inputs::hash_bytes(&bytes)))
+                (
+                    Some(inputs::selector(&bytes, name, "campaign", "policy")?),
+                    Some(inputs::hash_bytes(&bytes)),
+                )
             }
             (Some(_), false) => {
                 return Err(Failure::usage("campaign: --policy is used only with mode rl in --modes"));

@@ -133,14 +133,16 @@ pub fn policy_bytes<'a>(path: Option<&'a str>, command: &str) -> Result<(Vec<u8>
     }
 }
 
-/// The policy in checkpoint `bytes` (shown as `name` in errors) as a weight selector.
+/// The policy in checkpoint `bytes` (shown as `name` in errors, after the `--flag` it came
+/// from) as a weight selector.
 pub fn selector(
     bytes: &[u8],
     name: &str,
     command: &str,
+    flag: &str,
 ) -> Result<std::sync::Arc<dyn overtake::sim::WeightSelector>, Failure> {
     let selector = overtake::rl::PolicySelector::from_bytes(bytes, name)
-        .map_err(|e| Failure::usage(format!("{command}: --policy {name}: {e}")))?;
+        .map_err(|e| Failure::usage(format!("{command}: --{flag} {name}: {e}")))?;
     Ok(std::sync::Arc::new(selector))
 }
 
@@ -151,7 +153,7 @@ pub fn policy(
     command: &str,
 ) -> Result<std::sync::Arc<dyn overtake::sim::WeightSelector>, Failure> {
     let (bytes, name) = policy_bytes(path, command)?;
-    selector(&bytes, name, command)
+    selector(&bytes, name, command, "policy")
 }
 
 /// FNV-1a 64 of `bytes` as 16 hex digits: the identity of an input file in results.

@@ -56,7 +56,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         .id
         .clone();
     let (policy_bytes, policy_name) = inputs::policy_bytes(parsed.value("policy"), "reproduce")?;
-    let selector = inputs::selector(&policy_bytes, policy_name, "reproduce")?;
+    let selector = inputs::selector(&policy_bytes, policy_name, "reproduce", "policy")?;
 
     let mut inputs_map: BTreeMap<String, String> =
         circuits.iter().map(|c| (c.id.clone(), c.hash.clone())).collect();

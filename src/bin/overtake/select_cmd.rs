@@ -45,11 +45,10 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     }
     let mut policies: Vec<(String, String, Arc<dyn WeightSelector>)> = Vec::new();
     for path in paths {
-        let bytes = std::fs::read(path)
-            .map_err(|e| Failure::usage(format!("select: --policies entry {path}: {e}")))?;
-        let selector = overtake::rl::PolicySelector::from_bytes(&bytes, path)
-            .map_err(|e| Failure::usage(format!("select: --policies entry {path}: {e}")))?;
-        policies.push((path.to_owned(), inputs::hash_bytes(&bytes), Arc::new(selector)));
+        let bytes =
+            std::fs::read(path).map_err(|e| Failure::usage(format!("select: --policies {path}: {e}")))?;
+        let selector = inputs::selector(&bytes, path, "select", "policies")?;
+        policies.push((path.to_owned(), inputs::hash_bytes(&bytes), selector));
     }
     // One setup per track: two sets share Braking Park, and a setup costs a speed profile.
     let mut setups: Vec<Arc<Setup>> = Vec::new();

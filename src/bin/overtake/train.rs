@@ -11,7 +11,6 @@ use std::path::Path;
 use std::time::Instant;
 
 use overtake::rl::checkpoint::Checkpoint;
-use overtake::rl::observation::RACE_SPEC;
 use overtake::rl::training::{RaceSession, RaceTraining};
 
 use crate::args::{self, Spec};
@@ -74,7 +73,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         1e-9..=MAX_LEARNING_RATE,
         "a number",
     )?;
-    let init = parsed.value("init").map(|path| read_init(path, &training)).transpose()?;
+    let init = parsed.value("init").map(read_init).transpose()?;
     let mut setups = Vec::new();
     let mut ids = Vec::new();
     // By default the project's own tracks (`rl::training::TRAINING_TRACKS`); the real circuits
@@ -97,14 +96,12 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let started = Instant::now();
     let json = parsed.flag("json");
     let mut write_error = None;
-    let mut init_summary = serde_json::Value::Null;
+    let init_summary = init.as_ref().map_or(serde_json::Value::Null, |(path, hash, checkpoint)| {
+        serde_json::json!({ "path": path, "hash": hash, "env_steps": checkpoint.env_steps })
+    });
     let mut session = match init {
-        Some((path, hash, checkpoint)) => {
-            init_summary =
-                serde_json::json!({ "path": path, "hash": hash, "env_steps": checkpoint.env_steps });
-            RaceSession::starting_from(&setups, &training, checkpoint)
-                .map_err(|e| Failure::usage(format!("train: --init {path}: {e}")))
-        }
+        Some((path, _, checkpoint)) => RaceSession::starting_from(&setups, &training, checkpoint)
+            .map_err(|e| Failure::usage(format!("train: --init {path}: {e}"))),
         None => RaceSession::new(&setups, &training).map_err(|e| Failure::runtime(format!("train: {e}"))),
     }?;
     let mut snapshots = Vec::new();
@@ -163,15 +160,12 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The `--init` checkpoint at `path`, its hash, and the checkpoint, checked against the race
-/// observation spec and `training`'s action count (the library itself is checked by
-/// [`RaceSession::starting_from`]).
-fn read_init(
-    path: &str,
-    training: &overtake::rl::training::RaceTraining,
-) -> Result<(String, String, Checkpoint), Failure> {
+/// The `--init` checkpoint at `path` as (path, hash, checkpoint), read before the tracks are
+/// built so an unreadable file fails at once; whether it fits the run (observation spec, action
+/// library) is [`RaceSession::starting_from`]'s check.
+fn read_init(path: &str) -> Result<(String, String, Checkpoint), Failure> {
     let bytes = std::fs::read(path).map_err(|e| Failure::usage(format!("train: --init {path}: {e}")))?;
-    let checkpoint = Checkpoint::from_bytes(&bytes, &RACE_SPEC, training.env.library.len())
+    let checkpoint = Checkpoint::from_bytes_unchecked(&bytes)
         .map_err(|e| Failure::usage(format!("train: --init {path}: {e}")))?;
     Ok((path.to_owned(), inputs::hash_bytes(&bytes), checkpoint))
 }
