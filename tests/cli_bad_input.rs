@@ -195,6 +195,11 @@ const CASES: &[Case] = &[
         &["train", "--out", "{tmp}/p.safetensors", "--closeness-penalty", "NaN"],
         &["--closeness-penalty", "NaN"],
     ),
+    case(&["train", "--out", "{tmp}/p.safetensors", "--braking-starts", "1.5"], &["--braking-starts", "1.5"]),
+    case(
+        &["train", "--out", "{tmp}/p.safetensors", "--braking-starts", "most"],
+        &["--braking-starts", "most"],
+    ),
     // select
     case(&["select"], &["--policies", "required"]),
     case(

@@ -85,12 +85,25 @@ fn init_fine_tunes_a_checkpoint_and_names_it_in_the_summary() {
     let summary = train(&base, &[]);
     assert!(summary["init"].is_null());
     assert_eq!(summary["closeness_penalty"], 0.3);
+    assert_eq!(summary["braking_starts"], 0.0);
     assert_eq!(summary["learning_rate"], 3e-4);
     let tuned = dir.join("tuned.safetensors");
     let base_arg = base.display().to_string();
-    let summary =
-        train(&tuned, &["--init", &base_arg, "--learning-rate", "1e-4", "--closeness-penalty", "1"]);
+    let summary = train(
+        &tuned,
+        &[
+            "--init",
+            &base_arg,
+            "--learning-rate",
+            "1e-4",
+            "--closeness-penalty",
+            "1",
+            "--braking-starts",
+            "0.5",
+        ],
+    );
     assert_eq!(summary["closeness_penalty"], 1.0);
+    assert_eq!(summary["braking_starts"], 0.5);
     assert_eq!(summary["init"]["path"], base_arg.as_str());
     assert_eq!(summary["init"]["env_steps"], 512);
     assert_eq!(summary["init"]["hash"].as_str().unwrap().len(), 16);

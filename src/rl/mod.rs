@@ -4,6 +4,7 @@
 //! over the World, its observation and reward, training on the project's tracks, and the trained
 //! policy as the World's weight selector.
 
+pub mod braking;
 pub mod cartpole;
 pub mod checkpoint;
 mod clock;

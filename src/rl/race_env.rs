@@ -11,6 +11,7 @@
 
 use std::sync::Arc;
 
+use super::braking::braking_zones;
 use super::observation::{RACE_SPEC, observe};
 use super::reward::{Outcome, RewardConfig, RewardTerms, Snapshot, reward, snapshot};
 use super::{Env, ObsSpec, StepInfo, Transition};
@@ -48,7 +49,16 @@ pub struct RaceEnvConfig {
     /// Replace an opponent the ego is 100 m ahead of with a new one ahead, as the evaluation's
     /// scenarios do, so one episode holds several encounters; each overtake is rewarded.
     pub respawn: bool,
+    /// Share of episodes (0–1) whose ego starts 80–300 m before a braking zone of the track
+    /// ([`super::braking::braking_zones`], a drop of at least [`BRAKING_DROP_MPS`]) instead of
+    /// anywhere on the lap, so the opponent ahead brakes for a corner early in the episode.
+    pub braking_starts: f64,
 }
+
+/// The raceline speed drop (m/s) that makes a braking zone for [`RaceEnvConfig::braking_starts`].
+pub const BRAKING_DROP_MPS: f64 = 10.0;
+/// Distance of a braking start before its zone, m (drawn uniformly).
+const BRAKING_LEAD_M: (f64, f64) = (80.0, 300.0);
 
 impl Default for RaceEnvConfig {
     fn default() -> RaceEnvConfig {
@@ -57,6 +67,7 @@ impl Default for RaceEnvConfig {
             reward: RewardConfig::default(),
             max_steps: 150,
             respawn: false,
+            braking_starts: 0.0,
         }
     }
 }
@@ -64,6 +75,8 @@ impl Default for RaceEnvConfig {
 /// The environment; [`Env::reset`] must come before the first [`Env::step`].
 pub struct RaceEnv {
     setups: Vec<Arc<Setup>>,
+    /// Each setup's braking zones (empty unless braking starts are on), m.
+    zones: Vec<Vec<f64>>,
     config: RaceEnvConfig,
     world: Option<World>,
     before: Snapshot,
@@ -86,8 +99,19 @@ impl RaceEnv {
         if config.library.is_empty() {
             return Err("the action library is empty".to_owned());
         }
+        if !(0.0..=1.0).contains(&config.braking_starts) {
+            return Err(format!("braking_starts is {}, expected a share in 0–1", config.braking_starts));
+        }
+        let zones = setups
+            .iter()
+            .map(|setup| match config.braking_starts > 0.0 {
+                true => braking_zones(&setup.ego_reference, BRAKING_DROP_MPS),
+                false => Vec::new(),
+            })
+            .collect();
         Ok(RaceEnv {
             setups,
+            zones,
             config,
             world: None,
             before: Snapshot { progress_m: 0.0, opponent: None },
@@ -133,9 +157,20 @@ impl RaceEnv {
     /// The episode's world for `seed`.
     fn draw(&self, seed: u64) -> World {
         let mut rng = Rng::new(seed);
-        let setup = &self.setups[(rng.next_u64() % self.setups.len() as u64) as usize];
+        let index = (rng.next_u64() % self.setups.len() as u64) as usize;
+        let setup = &self.setups[index];
         let kind = if rng.next_f64() < 0.5 { OpponentKind::Raceline } else { OpponentKind::Reactive };
-        let s = rng.uniform(0.0, setup.ego_reference.length());
+        let length = setup.ego_reference.length();
+        let mut s = rng.uniform(0.0, length);
+        // Drawn only with braking starts on, so the default episodes stay those of before.
+        let zones = &self.zones[index];
+        if self.config.braking_starts > 0.0
+            && !zones.is_empty()
+            && rng.next_f64() < self.config.braking_starts
+        {
+            let zone = zones[(rng.next_u64() % zones.len() as u64) as usize];
+            s = (zone - rng.uniform(BRAKING_LEAD_M.0, BRAKING_LEAD_M.1)).rem_euclid(length);
+        }
         let mut scenario = scenario_at(setup, s, kind, Mode::Nr, &mut rng);
         scenario.respawn = self.config.respawn;
         // A drawn start lies within the room by construction, so this cannot fail for a

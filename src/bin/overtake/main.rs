@@ -65,7 +65,7 @@ commands:
   merge PARTS... [--out FILE.md] [--json]       combine the part files of --shard runs
   train [--track FILE|ID,...] [--steps N] [--envs N] [--seed N] [--threads N] --out FILE.safetensors
       [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] [--init FILE]
-      [--learning-rate X] [--closeness-penalty X] [--log FILE.jsonl] [--json]
+      [--learning-rate X] [--closeness-penalty X] [--braking-starts F] [--log FILE.jsonl] [--json]
                                                 train the RL behaviour selector with PPO
   select --policies FILE[,FILE...] [--scenarios N] [--seed N] [--threads N]
       [--max-time-ratio R] [--json]

@@ -1,10 +1,12 @@
 //! `overtake train --track FILE|ID[,…] [--steps N] [--envs N] [--seed N] [--threads N]
 //! [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] [--init FILE]
-//! [--learning-rate X] [--closeness-penalty X] --out FILE.safetensors [--log FILE.jsonl] [--json]`: trains the RL
+//! [--learning-rate X] [--closeness-penalty X] [--braking-starts F] --out FILE.safetensors [--log FILE.jsonl]
+//! [--json]`: trains the RL
 //! behaviour selector with PPO on the given tracks (default: the project's own training tracks)
 //! and writes the checkpoint, and with `--save-every` a snapshot `FILE-<env steps>.safetensors`
 //! each time another N env steps are done. `--init` fine-tunes a checkpoint instead of starting
-//! from fresh weights.
+//! from fresh weights. `--braking-starts F` starts that share of the episodes 80–300 m before a
+//! braking zone instead of anywhere on the lap.
 
 use std::io::Write;
 use std::path::Path;
@@ -32,6 +34,7 @@ const SPEC: Spec = Spec {
         "init",
         "learning-rate",
         "closeness-penalty",
+        "braking-starts",
     ],
     flags: &["json", "respawn"],
 };
@@ -62,6 +65,13 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         |name: &str, default: f64| parsed.parse_within("train", name, default, 0.0..=MAX_PENALTY, "a number");
     let failure = penalty("failure-penalty", training.env.reward.failure)?;
     let closeness = penalty("closeness-penalty", training.env.reward.closeness)?;
+    let braking_starts = parsed.parse_within(
+        "train",
+        "braking-starts",
+        training.env.braking_starts,
+        0.0..=1.0,
+        "a share in 0–1",
+    )?;
     let save_every: Option<u64> = parsed
         .value("save-every")
         .map(|_| parsed.parse_within("train", "save-every", 1, 1..=MAX_STEPS, "a whole number"))
@@ -93,6 +103,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     training.env.max_steps = episode_steps;
     training.env.reward.failure = failure;
     training.env.reward.closeness = closeness;
+    training.env.braking_starts = braking_starts;
     let started = Instant::now();
     let json = parsed.flag("json");
     let mut write_error = None;
@@ -148,6 +159,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "episode_steps": episode_steps,
             "failure_penalty": failure,
             "closeness_penalty": closeness,
+            "braking_starts": braking_starts,
             "wall_s": wall_s,
             "snapshots": snapshots,
             "init": init_summary,
