@@ -207,6 +207,27 @@ fn mode_rl_runs_the_shipped_policy_or_a_given_one_and_refuses_bad_files() {
     assert_eq!(bad.status.code(), Some(2));
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(err.contains("--policy Cargo.toml: corrupt checkpoint"), "{err}");
+    // A page address names the shipped policy it ran with; `--policy` still wins.
+    let careful_file = "www/policies/overtake-rl-careful.safetensors";
+    let careful = json(&overtake(&["run", "--link", &format!("#{link}&follow=1&policy=careful"), "--json"]));
+    let careful_file_run = json(&overtake(&["run", "--link", &link, "--policy", careful_file, "--json"]));
+    assert_eq!(careful["digest"], careful_file_run["digest"]);
+    assert_ne!(careful["digest"], shipped["digest"], "the two policies race the oval alike");
+    let named = json(&overtake(&["run", "--link", &format!("{link}&policy=shipped"), "--json"]));
+    assert_eq!(named["digest"], shipped["digest"]);
+    let explicit = json(&overtake(&[
+        "run",
+        "--link",
+        &format!("{link}&policy=careful"),
+        "--policy",
+        "www/policies/overtake-rl.safetensors",
+        "--json",
+    ]));
+    assert_eq!(explicit["digest"], shipped["digest"]);
+    let local = overtake(&["run", "--link", &format!("{link}&policy=local")]);
+    assert_eq!(local.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&local.stderr);
+    assert!(err.contains("`policy=local` is not a shipped policy (known: shipped, careful)"), "{err}");
     let stray = overtake(&["run", "--link", OVAL_LINK, "--policy", "Cargo.toml"]);
     assert!(String::from_utf8_lossy(&stray.stderr).contains("only with mode rl"));
     let rows = json(&overtake(&[

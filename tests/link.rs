@@ -443,6 +443,13 @@ fn a_page_address_carries_its_scenario_link_before_the_view_options() {
     assert_eq!(link::scenario_part(PAPER_V1), PAPER_V1);
     assert_eq!(link::scenario_part("#"), "");
     assert_same(&link::decode(link::scenario_part(&page)).unwrap(), &link::decode(PAPER_V1).unwrap());
+    assert_eq!(link::page_option(&page, "infeasible"), Some("1"));
+    assert_eq!(link::page_option(&page, "at"), Some("120"));
+    assert_eq!(link::page_option(&format!("#{PAPER_V1}&policy=careful"), "policy"), Some("careful"));
+    // Only options count: not the link's own fields, not a key that merely starts alike.
+    assert_eq!(link::page_option(&page, "seed"), None);
+    assert_eq!(link::page_option(&format!("{PAPER_V1}&policyx=1"), "policy"), None);
+    assert_eq!(link::page_option(PAPER_V1, "policy"), None);
     // The options are not part of a link: decoding the whole hash is refused at the `&`.
     let err = link::decode(&format!("{PAPER_V1}&at=3")).unwrap_err();
     assert!(err.to_string().contains('&'), "{err}");

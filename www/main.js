@@ -17,8 +17,16 @@ import { setupTrainPanel } from './train_panel.js';
 const $ = (id) => document.getElementById(id);
 const errorBox = $('error');
 const trackSelect = $('track-select');
+/** The policies the page ships, by the id a link records (`&policy=careful`): run 8, the
+ * default of mode RL, and its careful fine-tune (README, RL evaluation). */
+const SHIPPED_POLICIES = {
+  shipped: 'www/policies/overtake-rl.safetensors',
+  careful: 'www/policies/overtake-rl-careful.safetensors',
+};
 /** The shipped policy of mode RL (the page's default mode). */
-const POLICY_PATH = 'www/policies/overtake-rl.safetensors';
+const POLICY_PATH = SHIPPED_POLICIES.shipped;
+/** The id of the policy loaded as `name`: a shipped one's, else `local` (trained or uploaded). */
+const policyIdOf = (name) => Object.keys(SHIPPED_POLICIES).find((id) => SHIPPED_POLICIES[id] === name) ?? 'local';
 
 function showError(message) {
   errorBox.textContent = message;
@@ -154,6 +162,7 @@ async function start() {
   const updateCosts = setupCostPanel($('costs'));
   const policyPanel = setupPolicyPanel($('policy'));
   const rlOption = $('mode').querySelector('option[value="rl"]');
+  const policyChoice = $('policy-choice');
   const timeline = setupTimeline(sandbox, $, render, {
     pause: () => race?.setPlaying(false),
     playing: () => race?.playing() ?? false,
@@ -193,9 +202,24 @@ async function start() {
     policySource = { bytes: bytes.slice(), name };
     policyPanel.clearError();
     rlOption.disabled = false;
+    policyChoice.value = policyIdOf(name);
     showStatus();
     render();
     return { ok: true, error: null };
+  };
+
+  // The policy choice: a shipped policy by id, checked before it replaces the current one, so
+  // a file that fails to arrive or to read leaves the loaded policy in place.
+  const useShippedPolicy = async (id) => {
+    const path = SHIPPED_POLICIES[id];
+    if (!path) return { ok: false, error: `\`${id}\` is not a shipped policy (known: ${Object.keys(SHIPPED_POLICIES).join(', ')})` };
+    try {
+      const bytes = await fetchBytes(path);
+      checkPolicy(bytes, path);
+      return loadPolicyBytes(bytes, path);
+    } catch (error) {
+      return { ok: false, error: error.message ?? String(error) };
+    }
   };
 
   // The shipped policy, before the first track, so the default race starts in RL mode.
@@ -246,7 +270,7 @@ async function start() {
   // What a classroom link (`&hide=…`) hides: the controls a teacher wants left alone.
   const GROUPS = {
     track: ['#track-select', 'label[for=track-select]', 'label.file-button'],
-    mode: ['#mode', 'label[for=mode]', '#weights'],
+    mode: ['#mode', 'label[for=mode]', '#weights', '#policy-choice', 'label[for=policy-choice]'],
     compare: ['#compare', 'label[for=compare]'],
     scenario: ['#scenario-form'],
   };
@@ -272,7 +296,9 @@ async function start() {
     controls,
     race,
     banner: { show: showError, clear: clearError },
-    policyId: () => (sandbox.policyState()?.name === POLICY_PATH ? 'shipped' : 'local'),
+    policyId: () => policyIdOf(sandbox.policyState()?.name),
+    useShippedPolicy,
+    shippedPolicies: Object.keys(SHIPPED_POLICIES),
     compare: () => sandbox.compareMode(),
     setCompare,
     view: {
@@ -292,6 +318,20 @@ async function start() {
     },
   });
   for (const box of [showInfeasible, follow, showRaceline]) box.addEventListener('change', () => share.note());
+  // Picking a shipped policy makes it mode RL's and races in RL; one that does not load is named
+  // in the banner and the current policy stays.
+  policyChoice.addEventListener('change', async () => {
+    const id = policyChoice.value;
+    const result = await useShippedPolicy(id);
+    if (!result.ok) {
+      policyChoice.value = policyIdOf(sandbox.policyState()?.name);
+      showError(`Policy \`${id}\` not loaded, the current one stays: ${result.error}`);
+      return;
+    }
+    clearError();
+    if ($('mode').value !== 'rl') controls.setMode('rl');
+    share.note();
+  });
   // A shared link: its race replaces the default one; a bad link says why and the default runs.
   if (location.hash.length > 1) {
     try {

@@ -73,8 +73,8 @@ const withoutMode = (link) => link.replace(/;mode=[^;]*/, '');
  * Wires sharing. `page` gives what it acts on: `sandbox`, `$`, `Sandbox` (for the static link
  * decoder), `tracks` (the index entries), `selectTrack(file)`, `view` (`{follow, infeasible,
  * raceline, hidden}` getters and `set(options)`), `controls` (`showMode(name)`), `race` (the race
- * controls), `compare()` / `setCompare(name)` (the ghost's mode, '' off), `policyId()` and
- * `banner` (`{show, clear}`). Returns `{open(text), address(at),
+ * controls), `compare()` / `setCompare(name)` (the ghost's mode, '' off), `policyId()`,
+ * `shippedPolicies` (their ids), `useShippedPolicy(id)` (→ `{ok, error}`) and `banner` (`{show, clear}`). Returns `{open(text), address(at),
  * note()}`: `note()` after every step or rebuild keeps the address in step with the race.
  */
 export function setupShare(page) {
@@ -127,6 +127,11 @@ export function setupShare(page) {
         }
         if (!(await page.selectTrack(entry.file))) throw new Error(`link field \`t\`: track \`${id}\` did not load`);
       }
+      // A shipped policy the link names replaces the loaded one first: the race replays with it.
+      if (options.policy !== undefined && page.shippedPolicies.includes(options.policy) && options.policy !== page.policyId()) {
+        const loaded = await page.useShippedPolicy(options.policy);
+        if (!loaded.ok) throw new Error(`link option \`policy\`: \`${options.policy}\` did not load: ${loaded.error}`);
+      }
       const mode = sandbox.openLink(link);
       page.controls.showMode(mode);
       page.view.set(options);
@@ -144,9 +149,22 @@ export function setupShare(page) {
     return sandbox.raceState();
   };
 
+  /** Whether option text `text` names a shipped policy other than the loaded one (bad options
+   * count as no: they are reported when the scenario changes). */
+  const namesOtherPolicy = (text) => {
+    try {
+      const { policy } = parseOptions(text);
+      return policy !== undefined && page.shippedPolicies.includes(policy) && policy !== page.policyId();
+    } catch {
+      return false;
+    }
+  };
+
+  // The same race's address with only the view changed is not reopened; a new scenario, or a
+  // shipped policy other than the loaded one, is.
   const reopen = async () => {
-    const [link] = splitPageLink(location.hash);
-    if (!link || link === sandbox.scenarioLink()) return;
+    const [link, optionText] = splitPageLink(location.hash);
+    if (!link || (link === sandbox.scenarioLink() && !namesOtherPolicy(optionText))) return;
     try {
       await open(location.hash);
       banner.clear();

@@ -143,6 +143,15 @@ pub fn scenario_part(text: &str) -> &str {
     fragment.split_once('&').map_or(fragment, |(link, _)| link)
 }
 
+/// The value of page option `key` in a page address or URL hash (`…;dist=-&follow=1&policy=careful`):
+/// the first `key=value` among the `&`-separated options after the scenario link, if any. The
+/// page validates its options; callers check the value they read.
+pub fn page_option<'a>(text: &'a str, key: &str) -> Option<&'a str> {
+    let fragment = text.split_once('#').map_or(text, |(_, after)| after);
+    let (_, options) = fragment.split_once('&')?;
+    options.split('&').find_map(|option| option.strip_prefix(key)?.strip_prefix('='))
+}
+
 /// The scenario a link of any supported version describes, checked with [`Scenario::validate`].
 /// A leading `#` is ignored. Never panics, whatever the input.
 pub fn decode(text: &str) -> Result<Scenario, LinkError> {

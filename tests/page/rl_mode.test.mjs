@@ -10,6 +10,7 @@ import { join } from 'node:path';
 import { BIN, ROOT, SCREENSHOTS, hex, openPage, useServerAndBrowser } from './harness.mjs';
 
 const POLICY_FILE = 'www/policies/overtake-rl.safetensors';
+const CAREFUL_FILE = 'www/policies/overtake-rl-careful.safetensors';
 
 const env = useServerAndBrowser();
 
@@ -106,6 +107,61 @@ test('an RL run to the end gives the native CLI digest with the shipped policy',
   const p = await assertShownChoice(page);
   assert.equal(p.history.length, result.step);
   await page.screenshot({ path: join(SCREENSHOTS, 'rl-mode-end.png') });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the careful policy: picked in the page, named in the link, and a link replays with it as the CLI does', async () => {
+  const { page, errors } = await openPage(env.context, env.url);
+  await page.evaluate(() => window.overtake.pause());
+  assert.equal(await page.inputValue('#policy-choice'), 'shipped');
+  await page.selectOption('#mode', 'nr');
+  await page.selectOption('#policy-choice', 'careful');
+  await page.waitForFunction((file) => window.overtake.policy().name === file, CAREFUL_FILE);
+  assert.equal(await page.inputValue('#mode'), 'rl', 'picking a policy races in RL');
+  await page.waitForFunction(() => location.hash.includes('&policy=careful'));
+  const link = await page.evaluate(() => window.overtake.link());
+  const cli = (file) => JSON.parse(execFileSync(BIN, ['run', '--link', link, '--policy', file, '--json'],
+    { cwd: ROOT, encoding: 'utf8' }));
+  const [careful, shipped] = [cli(CAREFUL_FILE), cli(POLICY_FILE)];
+  assert.notEqual(careful.digest, shipped.digest, 'the two policies race the default scenario alike');
+  await page.evaluate(() => window.overtake.reset());
+  const result = await page.evaluate(() => window.overtake.runToEnd());
+  assert.deepEqual([result.digest, result.step], [careful.digest, careful.steps]);
+  const address = await page.evaluate(() => location.href);
+  assert.match(address, /&policy=careful/);
+  // The CLI takes the whole address and runs the policy it names.
+  const whole = JSON.parse(execFileSync(BIN, ['run', '--link', address, '--json'], { cwd: ROOT, encoding: 'utf8' }));
+  assert.equal(whole.digest, careful.digest);
+  // The address opened on a fresh page (which starts with run 8) loads the careful policy first.
+  const other = await openPage(env.context, address);
+  assert.equal((await policy(other.page)).name, CAREFUL_FILE);
+  assert.equal(await other.page.inputValue('#policy-choice'), 'careful');
+  assert.equal((await other.page.evaluate(() => window.overtake.runToEnd())).digest, careful.digest);
+  // And a link naming the shipped policy brings run 8 back.
+  await other.page.evaluate((hash) => { location.hash = hash; }, address.slice(address.indexOf('#')).replace('policy=careful', 'policy=shipped').replace(/&at=\d+/, ''));
+  await other.page.waitForFunction((file) => window.overtake.policy().name === file, POLICY_FILE);
+  assert.equal(await other.page.inputValue('#policy-choice'), 'shipped');
+  assert.equal((await other.page.evaluate(() => window.overtake.runToEnd())).digest, shipped.digest);
+  assert.deepEqual([...errors, ...other.errors], []);
+  await other.page.close();
+  await page.close();
+});
+
+test('a shipped policy that fails to load leaves the current one in place', async () => {
+  const corrupt = (page) => page.route('**/policies/overtake-rl-careful.safetensors', (route) =>
+    route.fulfill({ status: 200, contentType: 'application/octet-stream', body: Buffer.from('not a checkpoint') }));
+  const { page, errors } = await openPage(env.context, env.url, corrupt);
+  await page.evaluate(() => window.overtake.pause());
+  const before = await page.evaluate(() => window.overtake.state());
+  await page.selectOption('#policy-choice', 'careful');
+  await page.waitForSelector('#error:not([hidden])');
+  assert.match(await page.textContent('#error'),
+    /^Policy `careful` not loaded, the current one stays: www\/policies\/overtake-rl-careful\.safetensors: corrupt checkpoint/);
+  assert.equal(await page.inputValue('#policy-choice'), 'shipped');
+  assert.equal((await policy(page)).name, POLICY_FILE);
+  assert.equal(await page.inputValue('#mode'), 'rl');
+  assert.deepEqual(await page.evaluate(() => window.overtake.state()), before, 'the race is untouched');
   assert.deepEqual(errors, []);
   await page.close();
 });

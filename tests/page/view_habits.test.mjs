@@ -92,6 +92,7 @@ test('a classroom link hides the control groups it names, and the copied link ke
   await page.evaluate((l) => window.overtake.openLink(`#${l}&hide=mode,scenario`), link);
   assert.equal(await page.isVisible('#mode'), false);
   assert.equal(await page.isVisible('#weights'), false);
+  assert.equal(await page.isVisible('#policy-choice'), false, 'the policy is part of the mode');
   assert.equal(await page.isVisible('#scenario-form'), false);
   assert.equal(await page.isVisible('#track-select'), true);
   assert.equal(await page.isVisible('#compare'), true);
@@ -103,6 +104,7 @@ test('a classroom link hides the control groups it names, and the copied link ke
   assert.match(message, /link option `hide`: `secrets` is not a control group/);
   await page.evaluate((l) => window.overtake.openLink(`#${l}&hide=`), link);
   assert.equal(await page.isVisible('#mode'), true);
+  assert.equal(await page.isVisible('#policy-choice'), true);
   assert.deepEqual(errors, []);
   await page.close();
 });

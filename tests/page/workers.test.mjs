@@ -76,6 +76,7 @@ test('training runs in a worker while the race animates; its policy can be used;
   assert.equal(trained.name, 'trained-1024-steps.safetensors');
   assert.equal(trained.active, true);
   assert.equal(trained.error, null);
+  assert.equal(await page.inputValue('#policy-choice'), 'local', 'a trained policy is none of the shipped ones');
   await page.screenshot({ path: join(SCREENSHOTS, 'train-panel.png') });
 
   await page.setInputFiles('#train-upload', {

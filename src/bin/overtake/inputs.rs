@@ -122,6 +122,22 @@ pub fn opponent_kind(name: &str, command: &str) -> Result<OpponentKind, Failure>
 /// mode `rl` replays here exactly as on the page.
 pub const SHIPPED_POLICY: &[u8] = include_bytes!("../../../www/policies/overtake-rl.safetensors");
 
+/// The page's policies by the id its links record (`&policy=careful`), with their page paths:
+/// run 8 (the default) and its careful fine-tune, both built in.
+pub const SHIPPED_POLICIES: [(&str, &str, &[u8]); 2] = [
+    ("shipped", "www/policies/overtake-rl.safetensors", SHIPPED_POLICY),
+    (
+        "careful",
+        "www/policies/overtake-rl-careful.safetensors",
+        include_bytes!("../../../www/policies/overtake-rl-careful.safetensors"),
+    ),
+];
+
+/// The checkpoint bytes and name of the shipped policy with link id `id`, if there is one.
+pub fn shipped_policy(id: &str) -> Option<(Vec<u8>, &'static str)> {
+    SHIPPED_POLICIES.iter().find(|(known, ..)| *known == id).map(|(_, path, bytes)| (bytes.to_vec(), *path))
+}
+
 /// The checkpoint bytes of `path` (default: the shipped policy) and the name to show for them.
 pub fn policy_bytes<'a>(path: Option<&'a str>, command: &str) -> Result<(Vec<u8>, &'a str), Failure> {
     match path {

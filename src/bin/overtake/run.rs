@@ -1,6 +1,7 @@
 //! `overtake run (--link TEXT | --scenario FILE | flags) [--track FILE] [--policy FILE]
 //! [--trace FILE.csv|.json] [--json]`: runs one scenario to its end and prints its metrics, link
-//! and digest; mode `rl` runs the trained policy of `--policy` (default: the shipped one).
+//! and digest; mode `rl` runs the trained policy of `--policy` (default: the shipped policy a
+//! page address names with `&policy=ID`, else the shipped one).
 
 use std::path::Path;
 
@@ -44,7 +45,10 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     }
     let setup = inputs::setup(&id, track, "run")?;
     let mut world = match (scenario.mode, parsed.value("policy")) {
-        (sim::Mode::Rl, path) => World::with_selector(setup, &scenario, inputs::policy(path, "run")?),
+        (sim::Mode::Rl, Some(path)) => {
+            World::with_selector(setup, &scenario, inputs::policy(Some(path), "run")?)
+        }
+        (sim::Mode::Rl, None) => World::with_selector(setup, &scenario, link_policy(&parsed)?),
         (_, Some(_)) => return Err(Failure::usage("run: --policy is used only with mode rl")),
         (_, None) => World::new(setup, &scenario),
     }
@@ -92,6 +96,22 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         );
     }
     Ok(())
+}
+
+/// Mode rl's policy without `--policy`: the shipped policy a page address names
+/// (`&policy=careful`), else run 8. A policy the page had and this build does not ship
+/// (`local`: trained or uploaded in a browser) needs its file.
+fn link_policy(parsed: &Parsed) -> Result<std::sync::Arc<dyn sim::WeightSelector>, Failure> {
+    let id = parsed.value("link").and_then(|text| link::page_option(text, "policy")).unwrap_or("shipped");
+    let Some((bytes, name)) = inputs::shipped_policy(id) else {
+        let known: Vec<&str> = inputs::SHIPPED_POLICIES.iter().map(|(id, ..)| *id).collect();
+        return Err(Failure::usage(format!(
+            "run: --link: option `policy={}` is not a shipped policy (known: {}); give its checkpoint with --policy FILE",
+            id.chars().take(24).collect::<String>(),
+            known.join(", ")
+        )));
+    };
+    inputs::selector(&bytes, name, "run", "policy")
 }
 
 /// The scenario from `--link`, `--scenario FILE` or the scenario flags (exactly one source).
