@@ -74,8 +74,9 @@ const withoutMode = (link) => link.replace(/;mode=[^;]*/, '');
  * decoder), `tracks` (the index entries), `selectTrack(file)`, `view` (`{follow, infeasible,
  * raceline, hidden}` getters and `set(options)`), `controls` (`showMode(name)`), `race` (the race
  * controls), `compare()` / `setCompare(name)` (the ghost's mode, '' off), `policyId()`,
- * `shippedPolicies` (their ids), `useShippedPolicy(id)` (→ `{ok, error}`) and `banner` (`{show, clear}`). Returns `{open(text), address(at),
- * note()}`: `note()` after every step or rebuild keeps the address in step with the race.
+ * `shippedPolicies` (their ids), `useShippedPolicy(id)` (→ `{ok, error}`) and `banner`
+ * (`{show, clear}`). Returns `{open(text), address(at), note()}`: `note()` after every step or
+ * rebuild keeps the address in step with the race.
  */
 export function setupShare(page) {
   const { sandbox, $, banner } = page;
@@ -83,6 +84,9 @@ export function setupShare(page) {
   const feedback = $('copy-feedback');
   let opening = false;
   let shownTimer = 0;
+
+  /** Whether policy id `id` (undefined: none) is a shipped policy other than the loaded one. */
+  const isOtherShippedPolicy = (id) => id !== undefined && page.shippedPolicies.includes(id) && id !== page.policyId();
 
   /** The current race as a page address hash, with the time cursor when `at` is a step. */
   const hash = (at = null) => {
@@ -128,7 +132,7 @@ export function setupShare(page) {
         if (!(await page.selectTrack(entry.file))) throw new Error(`link field \`t\`: track \`${id}\` did not load`);
       }
       // A shipped policy the link names replaces the loaded one first: the race replays with it.
-      if (options.policy !== undefined && page.shippedPolicies.includes(options.policy) && options.policy !== page.policyId()) {
+      if (isOtherShippedPolicy(options.policy)) {
         const loaded = await page.useShippedPolicy(options.policy);
         if (!loaded.ok) throw new Error(`link option \`policy\`: \`${options.policy}\` did not load: ${loaded.error}`);
       }
@@ -153,8 +157,7 @@ export function setupShare(page) {
    * count as no: they are reported when the scenario changes). */
   const namesOtherPolicy = (text) => {
     try {
-      const { policy } = parseOptions(text);
-      return policy !== undefined && page.shippedPolicies.includes(policy) && policy !== page.policyId();
+      return isOtherShippedPolicy(parseOptions(text).policy);
     } catch {
       return false;
     }

@@ -162,12 +162,10 @@ impl RaceEnv {
         let kind = if rng.next_f64() < 0.5 { OpponentKind::Raceline } else { OpponentKind::Reactive };
         let length = setup.ego_reference.length();
         let mut s = rng.uniform(0.0, length);
-        // Drawn only with braking starts on, so the default episodes stay those of before.
+        // Drawn only with braking starts on (else there are no zones), so the default episodes
+        // stay those of before.
         let zones = &self.zones[index];
-        if self.config.braking_starts > 0.0
-            && !zones.is_empty()
-            && rng.next_f64() < self.config.braking_starts
-        {
+        if !zones.is_empty() && rng.next_f64() < self.config.braking_starts {
             let zone = zones[(rng.next_u64() % zones.len() as u64) as usize];
             s = (zone - rng.uniform(BRAKING_LEAD_M.0, BRAKING_LEAD_M.1)).rem_euclid(length);
         }

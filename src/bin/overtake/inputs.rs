@@ -118,14 +118,15 @@ pub fn opponent_kind(name: &str, command: &str) -> Result<OpponentKind, Failure>
         .ok_or_else(|| Failure::usage(format!("{command}: --opponent `{name}` must be raceline or reactive")))
 }
 
-/// The policy shipped with the page (`www/policies/`), built into the binary so that a link in
-/// mode `rl` replays here exactly as on the page.
-pub const SHIPPED_POLICY: &[u8] = include_bytes!("../../../www/policies/overtake-rl.safetensors");
-
-/// The page's policies by the id its links record (`&policy=careful`), with their page paths:
-/// run 8 (the default) and its careful fine-tune, both built in.
+/// The page's policies (`www/policies/`) by the id its links record (`&policy=careful`), with
+/// their page paths: run 8 (the default, first) and its careful fine-tune. Both are built into the
+/// binary so that a link in mode `rl` replays here exactly as on the page.
 pub const SHIPPED_POLICIES: [(&str, &str, &[u8]); 2] = [
-    ("shipped", "www/policies/overtake-rl.safetensors", SHIPPED_POLICY),
+    (
+        "shipped",
+        "www/policies/overtake-rl.safetensors",
+        include_bytes!("../../../www/policies/overtake-rl.safetensors"),
+    ),
     (
         "careful",
         "www/policies/overtake-rl-careful.safetensors",
@@ -145,7 +146,10 @@ pub fn policy_bytes<'a>(path: Option<&'a str>, command: &str) -> Result<(Vec<u8>
             std::fs::read(path).map_err(|e| Failure::usage(format!("{command}: --policy {path}: {e}")))?,
             path,
         )),
-        None => Ok((SHIPPED_POLICY.to_vec(), "www/policies/overtake-rl.safetensors")),
+        None => {
+            let (_, path, bytes) = SHIPPED_POLICIES[0];
+            Ok((bytes.to_vec(), path))
+        }
     }
 }
 

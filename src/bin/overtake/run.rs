@@ -45,10 +45,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     }
     let setup = inputs::setup(&id, track, "run")?;
     let mut world = match (scenario.mode, parsed.value("policy")) {
-        (sim::Mode::Rl, Some(path)) => {
-            World::with_selector(setup, &scenario, inputs::policy(Some(path), "run")?)
-        }
-        (sim::Mode::Rl, None) => World::with_selector(setup, &scenario, link_policy(&parsed)?),
+        (sim::Mode::Rl, _) => World::with_selector(setup, &scenario, rl_policy(&parsed)?),
         (_, Some(_)) => return Err(Failure::usage("run: --policy is used only with mode rl")),
         (_, None) => World::new(setup, &scenario),
     }
@@ -98,10 +95,13 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Mode rl's policy without `--policy`: the shipped policy a page address names
+/// Mode rl's policy: the file of `--policy`, else the shipped policy a page address names
 /// (`&policy=careful`), else run 8. A policy the page had and this build does not ship
 /// (`local`: trained or uploaded in a browser) needs its file.
-fn link_policy(parsed: &Parsed) -> Result<std::sync::Arc<dyn sim::WeightSelector>, Failure> {
+fn rl_policy(parsed: &Parsed) -> Result<std::sync::Arc<dyn sim::WeightSelector>, Failure> {
+    if let Some(path) = parsed.value("policy") {
+        return inputs::policy(Some(path), "run");
+    }
     let id = parsed.value("link").and_then(|text| link::page_option(text, "policy")).unwrap_or("shipped");
     let Some((bytes, name)) = inputs::shipped_policy(id) else {
         let known: Vec<&str> = inputs::SHIPPED_POLICIES.iter().map(|(id, ..)| *id).collect();
