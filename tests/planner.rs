@@ -478,3 +478,30 @@ fn the_raceline_scale_multiplies_the_raceline_term() {
     }
     assert!(compared > 50, "{compared} candidates compared");
 }
+
+/// 20 m behind a car at 35 m/s on the oval's straight, at 45 m/s: room for it braking 6 m/s²
+/// harder than predicted adds predicted overlap to candidates that close up behind it, takes
+/// none away, and leaves the other four terms and every check as they were.
+#[wasm_bindgen_test(unsupported = test)]
+fn a_braking_slack_counts_closing_up_behind_a_car_as_overlap() {
+    let (_, vehicle, reference) = oval();
+    let (ego, opp, config) = ego_and_opponent(&reference, 20.0, 0.0);
+    let slack = opp.clone().with_braking_slack(&config.times(), 6.0);
+    let plan = |p: &Prediction| {
+        planner::plan(&reference, &vehicle, &config, &ego, std::slice::from_ref(p), &WeightSet::AG)
+    };
+    let (plain, braking) = (plan(&opp), plan(&slack));
+    assert_eq!(plain.candidates.count, braking.candidates.count);
+    let mut added = 0;
+    for c in 0..plain.candidates.count {
+        assert_eq!(plain.candidates.failure[c], braking.candidates.failure[c], "candidate {c}");
+        if plain.candidates.failure[c].is_some() {
+            continue;
+        }
+        let (a, b) = (plain.candidates.terms[c].as_array(), braking.candidates.terms[c].as_array());
+        assert_eq!(a[..4], b[..4], "candidate {c}: only the collision term may change");
+        assert!(b[4] >= a[4], "candidate {c}: collision {} -> {}", a[4], b[4]);
+        added += usize::from(a[4] == 0.0 && b[4] > 0.0);
+    }
+    assert!(added > 50, "{added} candidates gained overlap");
+}

@@ -177,3 +177,29 @@ fn the_paper_scenario_on_the_oval_has_its_golden_digest() {
     assert_eq!(world.end, Some(End::Distance));
     assert_eq!(world.digest(), OVAL_PAPER_DIGEST, "steps {}", world.step);
 }
+
+/// The ego's braking slack changes the ego's drive alone. A reactive car 12 m behind the ego
+/// (a lap less 12 m ahead) has the ego ahead of it all run: with the slack the run is the same
+/// to the bit. A car 40 m ahead of an ego that is closing on it changes the run.
+#[wasm_bindgen_test(unsupported = test)]
+fn the_braking_slack_is_the_egos_alone() {
+    let plain = oval();
+    let mut config = PlannerConfig::default();
+    config.costs.ego_braking_slack_mps2 = 8.0;
+    let slack = Arc::new(Setup::new("oval", plain.track.clone(), config).unwrap());
+    let lap = plain.ego_reference.length();
+    let digest = |setup: &Arc<Setup>, gap_m: f64, v_mps: Option<f64>| {
+        let mut scenario =
+            scenario(Mode::Nr, OpponentStart { kind: OpponentKind::Reactive, gap_m, n_m: 0.0, v_mps });
+        scenario.respawn = false;
+        scenario.distance_m = Some(700.0);
+        let mut world = World::new(Arc::clone(setup), &scenario).unwrap();
+        world.run();
+        let ends = (world.cars[0].state.s, world.cars[1].state.s);
+        (world.digest(), ends)
+    };
+    let (behind_plain, ends) = digest(&plain, lap - 12.0, None);
+    assert!(ends.1 - lap < ends.0, "the car behind got ahead: {ends:?}");
+    assert_eq!(digest(&slack, lap - 12.0, None).0, behind_plain);
+    assert_ne!(digest(&slack, 40.0, Some(30.0)).0, digest(&plain, 40.0, Some(30.0)).0);
+}

@@ -65,6 +65,11 @@ pub struct CostScales {
     /// keeps the symmetric Gaussian; +∞ ignores followers in this term (the collision term
     /// still sees them). See the README's simulator calibration.
     pub proximity_rear_factor: f64,
+    /// Deceleration beyond its prediction that the ego allows every car ahead of it, m/s²: the
+    /// ego's collision check sees each opponent as long as the gap such braking would close
+    /// (see [`super::Prediction::with_braking_slack`]). Only the ego's predictions carry it, so
+    /// opponents drive as before. 0 turns it off.
+    pub ego_braking_slack_mps2: f64,
 }
 
 impl CostScales {
@@ -96,6 +101,7 @@ impl Default for CostScales {
             raceline_scale: 0.111,
             proximity_pinch_s: 2.5,
             proximity_rear_factor: 1.0,
+            ego_braking_slack_mps2: 0.0,
         }
     }
 }

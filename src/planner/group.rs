@@ -223,7 +223,9 @@ fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) 
             Opponent {
                 pinch: ws.pinch[k * opponents.len() + o],
                 log_gaussian: (-scales.proximity_ks * gap * gap - c.fade) as F,
-                overlaps_s: ds.abs() < reach_s,
+                // Ahead of the planner, the car may be as far as its slack short of its
+                // predicted place; with no slack this is |Δs| < reach to the bit.
+                overlaps_s: ds > -reach_s && ds < reach_s + opp.slack_at(k),
                 n: opp.n[k] as F,
                 v: opp.v[k] as F,
                 reach_n: (0.5 * (vehicle.width_m + opp.width_m) + scales.collision_margin_m) as F,

@@ -15,6 +15,9 @@ pub struct Prediction {
     pub length_m: f64,
     /// Opponent width, m.
     pub width_m: f64,
+    /// How far short of `s` the car may be at each time point, m (≥ 0; empty: nowhere): the
+    /// room a planner leaves for it braking harder than predicted (see [`Prediction::with_braking_slack`]).
+    pub s_slack: Vec<f64>,
 }
 
 impl Prediction {
@@ -27,6 +30,7 @@ impl Prediction {
             v: vec![v; times.len()],
             length_m,
             width_m,
+            s_slack: Vec::new(),
         }
     }
 
@@ -45,8 +49,14 @@ impl Prediction {
         let share = v0 / reference.road(state.s).v_ref.max(1.0);
         let speed = |s: f64| share * reference.road(s).v_ref;
         let (mut s, mut t_prev) = (state.s, times.first().copied().unwrap_or(0.0));
-        let mut out =
-            Prediction { s: Vec::new(), n: vec![state.n; times.len()], v: Vec::new(), length_m, width_m };
+        let mut out = Prediction {
+            s: Vec::new(),
+            n: vec![state.n; times.len()],
+            v: Vec::new(),
+            length_m,
+            width_m,
+            s_slack: Vec::new(),
+        };
         for &t in times {
             let dt = t - t_prev;
             if dt > 0.0 {
@@ -68,6 +78,63 @@ impl Prediction {
             v: states.iter().map(FrenetState::speed_on_straight).collect(),
             length_m,
             width_m,
+            s_slack: Vec::new(),
         }
+    }
+
+    /// The same prediction with room for the car to brake `decel_mps2` (m/s²) harder than
+    /// predicted from now on: at time `t` (s, the entries of `times`) it may be up to
+    /// ½·decel·t² short of its predicted arc length, but never behind where it is now. A planner
+    /// behind it then counts as overlap a gap that such braking would close. 0 leaves it as is.
+    pub fn with_braking_slack(mut self, times: &[f64], decel_mps2: f64) -> Prediction {
+        if decel_mps2 > 0.0 {
+            let s0 = self.s.first().copied().unwrap_or(0.0);
+            self.s_slack = times
+                .iter()
+                .zip(&self.s)
+                .map(|(&t, &s)| (0.5 * decel_mps2 * t * t).min((s - s0).max(0.0)))
+                .collect();
+        }
+        self
+    }
+
+    /// The slack at time point `k`, m (0 where none is set).
+    pub fn slack_at(&self, k: usize) -> f64 {
+        self.s_slack.get(k).copied().unwrap_or(0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ahead(s_dot: f64) -> (Vec<f64>, Prediction) {
+        let times: Vec<f64> = (0..7).map(|k| 0.5 * k as f64).collect();
+        let state = FrenetState { s: 200.0, s_dot, ..FrenetState::default() };
+        let prediction = Prediction::constant_speed(&state, &times, 4.9, 1.93);
+        (times, prediction)
+    }
+
+    #[test]
+    fn braking_slack_is_half_a_t_squared_up_to_the_distance_travelled() {
+        let (times, plain) = ahead(30.0);
+        let slack = plain.clone().with_braking_slack(&times, 4.0);
+        // ½·4·t² at t = 0, 0.5, …, 3 s: well inside the 30 m/s car's travel.
+        assert_eq!(slack.s_slack, vec![0.0, 0.5, 2.0, 4.5, 8.0, 12.5, 18.0]);
+        assert_eq!((slack.s.clone(), slack.n.clone(), slack.v.clone()), (plain.s.clone(), plain.n, plain.v));
+        assert_eq!(slack.slack_at(3), 4.5);
+        // A car at 2 m/s can fall no farther back than where it is now.
+        let (times, slow) = ahead(2.0);
+        let slack = slow.with_braking_slack(&times, 4.0);
+        assert_eq!(slack.s_slack, vec![0.0, 0.5, 2.0, 3.0, 4.0, 5.0, 6.0]);
+    }
+
+    #[test]
+    fn no_braking_slack_leaves_the_prediction_as_it_was() {
+        let (times, plain) = ahead(30.0);
+        let same = plain.clone().with_braking_slack(&times, 0.0);
+        assert_eq!(same, plain);
+        assert!(same.s_slack.is_empty());
+        assert_eq!(same.slack_at(5), 0.0);
     }
 }

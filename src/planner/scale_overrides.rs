@@ -44,7 +44,7 @@ macro_rules! field {
     };
 }
 
-const FIELDS: [Field; 10] = [
+const FIELDS: [Field; 11] = [
     field!("k_s", proximity_ks, "longitudinal decay of the proximity Gaussian, 1/m²"),
     field!("k_n", proximity_kn, "lateral decay of the proximity Gaussian, 1/m²"),
     field!("margin", collision_margin_m, "extra distance of the collision footprints, m").at_most(10.0),
@@ -57,12 +57,18 @@ const FIELDS: [Field; 10] = [
     field!("pinch", proximity_pinch_s, "look-ahead of the proximity pinch, s (0: off)").at_most(10.0),
     field!("rear", proximity_rear_factor, "factor on the proximity gap to a car behind (inf: ignored)")
         .or_infinite(),
+    field!(
+        "brake",
+        ego_braking_slack_mps2,
+        "deceleration beyond its prediction the ego allows a car ahead, m/s²"
+    )
+    .at_most(50.0),
 ];
 
 impl CostScales {
     /// `self` with the scalings named in `text` (`name=value` pairs, comma-separated) replaced.
     /// Names: `k_s`, `k_n`, `margin`, `overspeed`, `fade`, `collision`, `headway` (which takes
-    /// `inf`), `raceline`, `pinch` and `rear` (which takes `inf`); see [`CostScales`] for their units. An unknown or
+    /// `inf`), `raceline`, `pinch`, `rear` (which takes `inf`) and `brake`; see [`CostScales`] for their units. An unknown or
     /// repeated name, a value that is not a number, or one out of range is an error naming the
     /// pair; `self` is left as it was.
     pub fn with_overrides(self, text: &str) -> Result<CostScales, String> {

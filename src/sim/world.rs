@@ -491,11 +491,15 @@ impl World {
     fn predictions_for(&self, index: usize) -> Vec<Prediction> {
         let times = self.setup.config.times();
         let reference = self.cars[index].reference(&self.setup);
+        // Only the ego leaves room for a car ahead braking harder than predicted.
+        let slack = if index == 0 { self.setup.config.costs.ego_braking_slack_mps2 } else { 0.0 };
         self.cars
             .iter()
             .enumerate()
             .filter(|&(j, _)| j != index)
-            .map(|(_, other)| other.prediction(&times, self.setup.prediction, reference))
+            .map(|(_, other)| {
+                other.prediction(&times, self.setup.prediction, reference).with_braking_slack(&times, slack)
+            })
             .collect()
     }
 
