@@ -185,18 +185,17 @@ async function start() {
   race = setupRaceControls(sandbox, render, $, showStatus, { show: showError, clear: clearError });
 
   // Makes checkpoint `bytes` the policy of mode RL. On failure the panel says why (the track
-  // banner is cleared by every track load, so the message lives in the panel), RL is disabled
-  // and a race in it goes on in NR; everything else keeps working.
+  // banner is cleared by every track load, so the message lives in the panel) and nothing else
+  // changes: a policy loaded before stays, with the mode and the race. Without one, RL stays
+  // disabled.
   const loadPolicyBytes = (bytes, name) => {
     try {
       sandbox.loadPolicy(bytes, name);
     } catch (error) {
       const message = error.message ?? String(error);
-      policyPanel.showError(`RL mode unavailable: ${message}`);
-      rlOption.disabled = true;
-      if ($('mode').value === 'rl') controls.setMode('nr');
-      policySource = null;
-      showStatus();
+      policyPanel.showError(
+        policySource ? `Policy not loaded, the current one stays: ${message}` : `RL mode unavailable: ${message}`,
+      );
       return { ok: false, error: message };
     }
     policySource = { bytes: bytes.slice(), name };
@@ -208,8 +207,8 @@ async function start() {
     return { ok: true, error: null };
   };
 
-  // The policy choice: a shipped policy by id, checked before it replaces the current one, so
-  // a file that fails to arrive or to read leaves the loaded policy in place.
+  // The policy choice: a shipped policy by id. A file that fails to arrive or to read leaves the
+  // loaded policy in place; it is checked first so that the caller's banner alone names it.
   const useShippedPolicy = async (id) => {
     const path = SHIPPED_POLICIES[id];
     if (!path) return { ok: false, error: `\`${id}\` is not a shipped policy (known: ${Object.keys(SHIPPED_POLICIES).join(', ')})` };

@@ -178,7 +178,8 @@ export function setupTrainPanel($, { loadPolicy, checkPolicy }) {
     event.target.value = '';
     if (!file) return;
     const bytes = new Uint8Array(await file.arrayBuffer());
-    // Checked first: the loader drops the current policy on a bad file, an upload must not.
+    // Checked first, so a bad upload is reported here, in the panel it came from; the loaded
+    // policy stays either way.
     try {
       checkPolicy(bytes, file.name);
     } catch (error) {

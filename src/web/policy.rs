@@ -11,7 +11,6 @@ use wasm_bindgen::prelude::*;
 
 use super::Sandbox;
 use super::race::to_js;
-use crate::planner::WeightSet;
 use crate::rl::PolicySelector;
 use crate::sim::World;
 
@@ -52,29 +51,20 @@ impl PolicyTrace {
 impl Sandbox {
     /// Reads the policy checkpoint `bytes` (labelled `name` in errors) and makes it the policy
     /// of mode rl; a race already in mode rl switches to it. On error (the message names the
-    /// file and the field at fault) there is no policy: mode rl is off and a race in it goes on
-    /// with NR's weights.
+    /// file and the field at fault) nothing changes: the policy loaded before, if any, stays,
+    /// and so do the mode and the race.
     #[wasm_bindgen(js_name = loadPolicy)]
     pub fn load_policy(&mut self, bytes: &[u8], name: &str) -> Result<(), JsError> {
-        match PolicySelector::from_bytes(bytes, name) {
-            Ok(policy) => {
-                let policy = Arc::new(policy);
-                self.policy = Some(Arc::clone(&policy));
-                if self.rl
-                    && let Some(race) = self.race_mut()
-                {
-                    race.set_policy(policy);
-                }
-                Ok(())
-            }
-            Err(e) => {
-                self.policy = None;
-                if self.rl {
-                    self.apply_weights(WeightSet::NR);
-                }
-                Err(JsError::new(&format!("{name}: {e}")))
-            }
+        let policy = Arc::new(
+            PolicySelector::from_bytes(bytes, name).map_err(|e| JsError::new(&format!("{name}: {e}")))?,
+        );
+        self.policy = Some(Arc::clone(&policy));
+        if self.rl
+            && let Some(race) = self.race_mut()
+        {
+            race.set_policy(policy);
         }
+        Ok(())
     }
 
     /// `{name, library, active, selection, probabilities}`: the loaded policy's file name and
@@ -106,7 +96,7 @@ impl Sandbox {
 mod tests {
     use super::super::race::Race;
     use super::*;
-    use crate::planner::PlannerConfig;
+    use crate::planner::{PlannerConfig, WeightSet};
     use crate::sim::{Mode, OpponentKind, Scenario, Setup};
     use crate::track::shipped;
     use wasm_bindgen_test::wasm_bindgen_test;

@@ -187,7 +187,7 @@ test('a corrupt shipped policy is reported in the page and the race runs in NR',
   await page.close();
 });
 
-test('loading bad policy bytes while racing in RL falls back to NR and keeps the race', async () => {
+test('loading bad policy bytes while racing in RL keeps the loaded policy, the mode and the race', async () => {
   const { page, errors } = await openPage(env.context, env.url);
   await page.evaluate(() => {
     window.overtake.pause();
@@ -195,25 +195,21 @@ test('loading bad policy bytes while racing in RL falls back to NR and keeps the
     window.overtake.stepOnce();
   });
   const before = await page.evaluate(() => window.overtake.state());
+  const policyBefore = await page.evaluate(() => window.overtake.policy());
   const result = await page.evaluate(() => window.overtake.loadPolicy([1, 2, 3, 4], 'broken.safetensors'));
   assert.equal(result.ok, false);
   assert.match(result.error, /^broken\.safetensors: corrupt checkpoint/);
-  assert.equal(await page.textContent('#policy-error'), `RL mode unavailable: ${result.error}`);
-  assert.equal(await page.inputValue('#mode'), 'nr');
-  assert.deepEqual(await page.evaluate(() => window.overtake.weights()), [50, 10, 500, 1e5, 1e8]);
+  assert.equal(await page.textContent('#policy-error'), `Policy not loaded, the current one stays: ${result.error}`);
+  assert.equal(await page.inputValue('#mode'), 'rl');
+  const policyAfter = await page.evaluate(() => window.overtake.policy());
+  assert.equal(policyAfter.name, policyBefore.name);
+  assert.equal(policyAfter.active, true);
+  assert.deepEqual(policyAfter.probabilities, policyBefore.probabilities);
   const after = await page.evaluate(() => window.overtake.state());
   assert.equal(after.step, before.step, 'the same race goes on');
   await page.evaluate(() => window.overtake.stepOnce());
   assert.equal((await page.evaluate(() => window.overtake.state())).step, before.step + 1);
-  const message = await page.evaluate(() => {
-    try {
-      window.overtake.setMode('rl');
-      return 'accepted';
-    } catch (error) {
-      return error.message;
-    }
-  });
-  assert.match(message, /no policy is loaded/);
+  assert.equal((await page.evaluate(() => window.overtake.policy())).active, true, 'still racing in RL');
   // The shipped file loads again: RL is back.
   const bytes = await page.evaluate(async () =>
     Array.from(new Uint8Array(await (await fetch('www/policies/overtake-rl.safetensors')).arrayBuffer())));
