@@ -19,7 +19,9 @@
 //!   one alongside where the road narrows ahead counts as if in line (session 12's defaults;
 //!   before, k_n = 0.05 and no pinch);
 //! - c_c = Σ_opp 10·(|Δv| + 1 m/s)/max(t, 0.1 s)² at points where the footprints overlap in the
-//!   Frenet frame (|Δs| < (L₁+L₂)/2 + margin, |Δn| < (W₁+W₂)/2 + margin): soon and fast is worst.
+//!   Frenet frame (|Δs| < (L₁+L₂)/2 + margin, |Δn| < (W₁+W₂)/2 + margin; a car ahead that
+//!   carries a braking slack also overlaps up to that slack farther ahead, see
+//!   [`CostScales::ego_braking_slack_mps2`]): soon and fast is worst.
 //!   The factor 10 makes an overlap 0.1 s ahead cost AG (w_c = 1) about as much as a few m/s
 //!   of lost speed over the horizon, so AG dodges only at the last moment while CD (w_c = 100)
 //!   avoids predicted overlap seconds ahead (calibration runs in the README).
