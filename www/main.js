@@ -1,6 +1,6 @@
 // Page shell: loads the wasm module, wires the controls to the Sandbox and exposes test hooks.
 // All text from files or errors goes through textContent, never innerHTML.
-import init, { Sandbox, checkPolicy } from './pkg/overtake.js';
+import init, { Sandbox } from './pkg/overtake.js';
 import { setupCameraControls } from './camera_controls.js';
 import { setupCostPanel } from './cost_panel.js';
 import { download } from './download.js';
@@ -184,19 +184,13 @@ async function start() {
   };
   race = setupRaceControls(sandbox, render, $, showStatus, { show: showError, clear: clearError });
 
-  // Makes checkpoint `bytes` the policy of mode RL. On failure the panel says why (the track
-  // banner is cleared by every track load, so the message lives in the panel) and nothing else
-  // changes: a policy loaded before stays, with the mode and the race. Without one, RL stays
-  // disabled.
-  const loadPolicyBytes = (bytes, name) => {
+  // Makes checkpoint `bytes` the policy of mode RL (→ `{ok, error}`). On failure nothing
+  // changes: a policy loaded before stays, with the mode and the race, and the caller says why.
+  const usePolicy = (bytes, name) => {
     try {
       sandbox.loadPolicy(bytes, name);
     } catch (error) {
-      const message = error.message ?? String(error);
-      policyPanel.showError(
-        policySource ? `Policy not loaded, the current one stays: ${message}` : `RL mode unavailable: ${message}`,
-      );
-      return { ok: false, error: message };
+      return { ok: false, error: error.message ?? String(error) };
     }
     policySource = { bytes: bytes.slice(), name };
     policyPanel.clearError();
@@ -207,15 +201,25 @@ async function start() {
     return { ok: true, error: null };
   };
 
+  // `usePolicy`, saying why it failed in the policy panel (the track banner is cleared by every
+  // track load, so the message lives in the panel). Without a policy, RL stays disabled.
+  const loadPolicyBytes = (bytes, name) => {
+    const result = usePolicy(bytes, name);
+    if (!result.ok) {
+      policyPanel.showError(
+        policySource ? `Policy not loaded, the current one stays: ${result.error}` : `RL mode unavailable: ${result.error}`,
+      );
+    }
+    return result;
+  };
+
   // The policy choice: a shipped policy by id. A file that fails to arrive or to read leaves the
-  // loaded policy in place; it is checked first so that the caller's banner alone names it.
+  // loaded policy in place, and the caller's banner alone names it.
   const useShippedPolicy = async (id) => {
     const path = SHIPPED_POLICIES[id];
     if (!path) return { ok: false, error: `\`${id}\` is not a shipped policy (known: ${Object.keys(SHIPPED_POLICIES).join(', ')})` };
     try {
-      const bytes = await fetchBytes(path);
-      checkPolicy(bytes, path);
-      return loadPolicyBytes(bytes, path);
+      return usePolicy(await fetchBytes(path), path);
     } catch (error) {
       return { ok: false, error: error.message ?? String(error) };
     }
@@ -340,7 +344,7 @@ async function start() {
     }
   }
   share.note();
-  const trainPanel = setupTrainPanel($, { loadPolicy: loadPolicyBytes, checkPolicy });
+  const trainPanel = setupTrainPanel($, { loadPolicy: loadPolicyBytes, usePolicy });
   // The evaluation runs on shipped tracks (embedded in the wasm), named by their file's stem.
   const shippedId = () => {
     const match = /^tracks\/([A-Za-z0-9_-]+)\.json$/.exec(loadedLabel ?? '');

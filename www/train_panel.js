@@ -10,11 +10,12 @@ import { errorSlot } from './error_slot.js';
 const SEED = 1;
 
 /**
- * Wires the panel. `loadPolicy(bytes, name)` is the page's policy loader (→ `{ok, error}`);
- * `checkPolicy(bytes, name)` throws the loader's error without touching the current policy.
+ * Wires the panel. `loadPolicy(bytes, name)` is the page's policy loader (→ `{ok, error}`), which
+ * reports a failure in the policy panel; `usePolicy(bytes, name)` is the same loader, silent on a
+ * failure. Neither touches the current policy when the bytes are bad.
  * Returns `{ train({steps}), state() }` for the test hooks.
  */
-export function setupTrainPanel($, { loadPolicy, checkPolicy }) {
+export function setupTrainPanel($, { loadPolicy, usePolicy }) {
   const el = {
     toggle: $('train-toggle'), panel: $('train-panel'), steps: $('train-steps'), start: $('train-start'),
     pause: $('train-pause'), stop: $('train-stop'), progress: $('train-progress'), status: $('train-status'),
@@ -178,19 +179,12 @@ export function setupTrainPanel($, { loadPolicy, checkPolicy }) {
     event.target.value = '';
     if (!file) return;
     const bytes = new Uint8Array(await file.arrayBuffer());
-    // Checked first, so a bad upload is reported here, in the panel it came from; the loaded
-    // policy stays either way.
-    try {
-      checkPolicy(bytes, file.name);
-    } catch (error) {
-      showError(`Upload rejected, the current policy stays: ${error.message ?? error}`);
-      return;
-    }
-    const result = loadPolicy(bytes, file.name);
+    // A bad upload is reported here, in the panel it came from.
+    const result = usePolicy(bytes, file.name);
     if (result.ok) {
       clearError();
       say(`RL mode now uses ${file.name}`);
-    } else showError(result.error);
+    } else showError(`Upload rejected, the current policy stays: ${result.error}`);
   });
   new ResizeObserver(() => drawCurves(el.curves, run?.logs ?? [])).observe(el.curves);
   window.matchMedia('(prefers-color-scheme: dark)').addEventListener('change', refresh);

@@ -16,7 +16,8 @@ pub struct Prediction {
     /// Opponent width, m.
     pub width_m: f64,
     /// How far short of `s` the car may be at each time point, m (≥ 0; empty: nowhere): the
-    /// room a planner leaves for it braking harder than predicted (see [`Prediction::with_braking_slack`]).
+    /// room a planner leaves for it braking harder than predicted
+    /// (see [`Prediction::with_braking_slack`]).
     pub s_slack: Vec<f64>,
 }
 

@@ -68,9 +68,9 @@ const FIELDS: [Field; 11] = [
 impl CostScales {
     /// `self` with the scalings named in `text` (`name=value` pairs, comma-separated) replaced.
     /// Names: `k_s`, `k_n`, `margin`, `overspeed`, `fade`, `collision`, `headway` (which takes
-    /// `inf`), `raceline`, `pinch`, `rear` (which takes `inf`) and `brake`; see [`CostScales`] for their units. An unknown or
-    /// repeated name, a value that is not a number, or one out of range is an error naming the
-    /// pair; `self` is left as it was.
+    /// `inf`), `raceline`, `pinch`, `rear` (which takes `inf`) and `brake`; see [`CostScales`]
+    /// for their units. An unknown or repeated name, a value that is not a number, or one out of
+    /// range is an error naming the pair; `self` is left as it was.
     pub fn with_overrides(self, text: &str) -> Result<CostScales, String> {
         let mut scales = self;
         let mut seen: Vec<&str> = Vec::new();

@@ -1,10 +1,8 @@
 //! PPO training in the browser: the wasm-bindgen face of [`RaceSession`] that the page's train
-//! worker drives one update per call (the worker reads pause and stop messages in between), and
-//! a check of policy bytes that leaves the page's policy alone.
+//! worker drives one update per call (the worker reads pause and stop messages in between).
 
 use wasm_bindgen::prelude::*;
 
-use crate::rl::PolicySelector;
 use crate::rl::training::{RaceSession, RaceTraining, training_setups};
 
 /// Most env steps the page trains for (50k is the largest choice; more would take hours).
@@ -59,14 +57,6 @@ impl Training {
     }
 }
 
-/// Checks that `bytes` are a policy checkpoint the RL mode can use, without loading it: the
-/// error (labelled `name`) is the one `Sandbox.loadPolicy` would give, so a bad upload can be
-/// reported while the current policy stays.
-#[wasm_bindgen(js_name = checkPolicy)]
-pub fn check_policy(bytes: &[u8], name: &str) -> Result<(), JsError> {
-    PolicySelector::from_bytes(bytes, name).map(|_| ()).map_err(|e| JsError::new(&format!("{name}: {e}")))
-}
-
 /// `value` as a whole number within `lo..=hi`, or an error naming `field` and the value.
 pub(crate) fn whole(value: f64, field: &str, lo: u64, hi: u64) -> Result<u64, JsError> {
     if value.fract() == 0.0 && value >= lo as f64 && value <= hi as f64 {
@@ -79,6 +69,7 @@ pub(crate) fn whole(value: f64, field: &str, lo: u64, hi: u64) -> Result<u64, Js
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rl::PolicySelector;
     use wasm_bindgen_test::wasm_bindgen_test;
 
     const SHIPPED: &[u8] = include_bytes!("../../www/policies/overtake-rl.safetensors");
@@ -93,9 +84,9 @@ mod tests {
             let err = message(Training::new(steps, 1.0).err().unwrap());
             assert!(err.starts_with(&format!("steps is {steps}, must be a whole number")), "{err}");
         }
-        assert!(check_policy(SHIPPED, "shipped").is_ok());
-        let err = message(check_policy(b"not a checkpoint", "bad.safetensors").unwrap_err());
-        assert!(err.starts_with("bad.safetensors: corrupt checkpoint"), "{err}");
+        assert!(PolicySelector::from_bytes(SHIPPED, "shipped").is_ok());
+        let err = PolicySelector::from_bytes(b"not a checkpoint", "bad.safetensors").unwrap_err().to_string();
+        assert!(err.starts_with("corrupt checkpoint"), "{err}");
     }
 
     #[wasm_bindgen_test]
@@ -105,6 +96,6 @@ mod tests {
         let log: crate::rl::UpdateLog = serde_json::from_str(&training.update().unwrap()).unwrap();
         assert_eq!((log.update, log.env_steps), (1, 256));
         assert!(training.done());
-        assert!(check_policy(&training.checkpoint().unwrap(), "trained").is_ok());
+        assert!(PolicySelector::from_bytes(&training.checkpoint().unwrap(), "trained").is_ok());
     }
 }
