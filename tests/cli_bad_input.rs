@@ -159,6 +159,20 @@ const CASES: &[Case] = &[
         &["--scales", "`k_n` must be name=value"],
     ),
     case(
+        &[
+            "campaign",
+            "--track",
+            "oval",
+            "--opponent",
+            "reactive",
+            "--modes",
+            "nr",
+            "--prediction",
+            "psychic",
+        ],
+        &["--prediction", "`psychic`", "current-plan"],
+    ),
+    case(
         &["campaign", "--track", "oval", "--opponent", "reactive", "--modes", "rl", "--policy", "Cargo.toml"],
         &["--policy", "Cargo.toml"],
     ),
@@ -169,6 +183,7 @@ const CASES: &[Case] = &[
     ),
     case(&["train", "--out", "{tmp}/p.safetensors", "--track", "{tmp}/hello.csv"], &["--track", "hello.csv"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--steps", "0"], &["--steps", "0"]),
+    case(&["train", "--out", "{tmp}/p.safetensors", "--prediction", "x"], &["--prediction", "`x`"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--steps", "-5"], &["--steps", "-5"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--envs", "0"], &["--envs", "0"]),
     case(&["train", "--out", "{tmp}/p.safetensors", "--threads", "0"], &["--threads", "0"]),

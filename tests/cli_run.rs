@@ -153,6 +153,35 @@ fn campaign_scales_are_used_and_reported() {
     assert_ne!(plain["rows"], scaled["rows"], "the scalings changed nothing: {plain} / {scaled}");
 }
 
+/// `--prediction current-plan` reaches the ego: the JSON names it, and against a reactive car the
+/// run changes; the default is reported as `last-plan`.
+#[test]
+fn campaign_prediction_is_used_and_reported() {
+    let run = |prediction: Option<&str>| {
+        let mut args = vec![
+            "campaign",
+            "--track",
+            "oval",
+            "--opponent",
+            "reactive",
+            "--modes",
+            "ag",
+            "--scenarios",
+            "2",
+            "--json",
+        ];
+        if let Some(p) = prediction {
+            args.extend(["--prediction", p]);
+        }
+        json(&overtake(&args))
+    };
+    let (plain, current) = (run(None), run(Some("current-plan")));
+    assert_eq!(plain["prediction"], "last-plan");
+    assert_eq!(current["prediction"], "current-plan");
+    assert_eq!(run(Some("last-plan"))["rows"], plain["rows"]);
+    assert_ne!(plain["rows"], current["rows"], "the prediction changed nothing: {plain} / {current}");
+}
+
 #[test]
 fn bad_input_exits_2_with_a_message_naming_it() {
     for (args, needle) in [

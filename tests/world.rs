@@ -4,11 +4,11 @@
 
 use std::sync::Arc;
 
-use overtake::planner::{PLANNING_STEP_S, PlannerConfig, WeightSet};
+use overtake::planner::{self, Detail, PLANNING_STEP_S, PlanRequest, PlannerConfig, Prediction, WeightSet};
 use overtake::sim::campaign::{self, CampaignSpec};
 use overtake::sim::{
-    EgoStart, End, EventKind, Mode, OVERTAKE_AHEAD_M, OpponentKind, OpponentStart, RESPAWN_GAP_RANGE_M,
-    Scenario, Setup, World,
+    Car, EgoStart, End, EventKind, Mode, OVERTAKE_AHEAD_M, OpponentKind, OpponentStart, PredictionKind,
+    RESPAWN_GAP_RANGE_M, Scenario, Setup, World,
 };
 use overtake::track::shipped;
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -202,4 +202,52 @@ fn the_braking_slack_is_the_egos_alone() {
     assert!(ends.1 - lap < ends.0, "the car behind got ahead: {ends:?}");
     assert_eq!(digest(&slack, lap - 12.0, None).0, behind_plain);
     assert_ne!(digest(&slack, 40.0, Some(30.0)).0, digest(&plain, 40.0, Some(30.0)).0);
+}
+
+/// The ego's plan from its current state against `predictions` of the opponents, as the world
+/// makes it: (chosen candidate, its total cost).
+fn ego_plan_against(setup: &Setup, ego: &Car, predictions: &[Prediction]) -> (usize, f64) {
+    let request = PlanRequest {
+        reference: &setup.ego_reference,
+        vehicle: &setup.ego_vehicle,
+        config: &setup.config,
+        start: &ego.state,
+        opponents: predictions,
+        weights: &ego.weights,
+        continuation: ego.continuation.as_ref(),
+    };
+    let plan = planner::plan_detailed(&request, Detail::Choice);
+    (plan.chosen, plan.candidates.total[plan.chosen])
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn with_current_plan_the_ego_answers_the_plans_the_opponents_made_this_step() {
+    let setup = Arc::new((*oval()).clone().with_prediction(PredictionKind::CurrentPlan));
+    let times = setup.config.times();
+    let mut scenario = scenario(
+        Mode::Ag,
+        OpponentStart { kind: OpponentKind::Reactive, gap_m: 30.0, n_m: 0.0, v_mps: None },
+    );
+    scenario.respawn = false;
+    scenario.distance_m = Some(1500.0);
+    let mut world = World::new(Arc::clone(&setup), &scenario).unwrap();
+    let (mut steps, mut stale_differs) = (0, 0);
+    while world.end.is_none() {
+        let (ego, opponent) = (&world.cars[0], &world.cars[1]);
+        let current =
+            Prediction::from_states(&opponent.states_at(&times), opponent.length_m, opponent.width_m);
+        let stale = opponent.prediction(&times, PredictionKind::LastPlan, &setup.ego_reference);
+        let made = ego.plan.as_ref().map(|p| (p.chosen, p.candidates.total[p.chosen])).unwrap();
+        let answered = ego_plan_against(&setup, ego, &[current]);
+        assert_eq!((made.0, made.1.to_bits()), (answered.0, answered.1.to_bits()), "step {steps}");
+        stale_differs += usize::from(ego_plan_against(&setup, ego, &[stale]) != made);
+        steps += 1;
+        world.step();
+    }
+    assert!(steps > 50, "only {steps} steps");
+    // The test can tell the two predictions apart: the opponent's plan changes between steps.
+    assert!(
+        stale_differs > 20,
+        "the last plans gave the same choice in all but {stale_differs} of {steps} steps"
+    );
 }

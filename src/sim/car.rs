@@ -20,6 +20,38 @@ pub enum PredictionKind {
     /// The rest of the other car's last plan, extrapolated by its polynomials past that plan's
     /// horizon (the paper's "fixed future path" of an opponent).
     LastPlan,
+    /// For the ego: each opponent's plan made at this step, from the same snapshot. Opponents
+    /// plan first (against the ego's last plan), so the ego answers the move they make now
+    /// instead of the one they made a step ago. Opponents predict as with `LastPlan`.
+    CurrentPlan,
+}
+
+impl PredictionKind {
+    /// Every kind, in the order of [`PredictionKind::name`]'s list.
+    pub const ALL: [PredictionKind; 4] = [
+        PredictionKind::ConstantSpeed,
+        PredictionKind::SpeedProfile,
+        PredictionKind::LastPlan,
+        PredictionKind::CurrentPlan,
+    ];
+
+    /// Its name on the command line and in JSON (`last-plan`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            PredictionKind::ConstantSpeed => "constant-speed",
+            PredictionKind::SpeedProfile => "speed-profile",
+            PredictionKind::LastPlan => "last-plan",
+            PredictionKind::CurrentPlan => "current-plan",
+        }
+    }
+
+    /// The kind called `name`, or an error naming it and the known names.
+    pub fn from_name(name: &str) -> Result<PredictionKind, String> {
+        PredictionKind::ALL.into_iter().find(|k| k.name() == name).ok_or_else(|| {
+            let names: Vec<&str> = PredictionKind::ALL.iter().map(|k| k.name()).collect();
+            format!("prediction `{name}` must be one of {}", names.join(", "))
+        })
+    }
 }
 
 /// What a car is in the scenario.
@@ -118,7 +150,7 @@ impl Car {
             (PredictionKind::SpeedProfile, _) => {
                 Prediction::along_profile(&self.state, times, reference, self.length_m, self.width_m)
             }
-            (PredictionKind::LastPlan, Some(c)) => {
+            (PredictionKind::LastPlan | PredictionKind::CurrentPlan, Some(c)) => {
                 let states: Vec<FrenetState> =
                     times.iter().map(|&t| FrenetState::along(&c.lon, &c.lat, t)).collect();
                 Prediction::from_states(&states, self.length_m, self.width_m)

@@ -64,4 +64,10 @@ impl Setup {
             prediction: PredictionKind::LastPlan,
         })
     }
+
+    /// The same setup with planning cars predicting the others by `prediction`.
+    pub fn with_prediction(mut self, prediction: PredictionKind) -> Setup {
+        self.prediction = prediction;
+        self
+    }
 }

@@ -5,7 +5,7 @@
 
 use std::sync::Arc;
 
-use super::car::{Car, Role};
+use super::car::{Car, PredictionKind, Role};
 use super::collision::{Footprint, off_track_excess};
 use super::digest::Digest;
 use super::metrics::Metrics;
@@ -493,12 +493,19 @@ impl World {
         let reference = self.cars[index].reference(&self.setup);
         // Only the ego leaves room for a car ahead braking harder than predicted.
         let slack = if index == 0 { self.setup.config.costs.ego_braking_slack_mps2 } else { 0.0 };
+        let current = index == 0 && self.setup.prediction == PredictionKind::CurrentPlan;
         self.cars
             .iter()
             .enumerate()
             .filter(|&(j, _)| j != index)
             .map(|(_, other)| {
-                other.prediction(&times, self.setup.prediction, reference).with_braking_slack(&times, slack)
+                let predicted = match &other.plan {
+                    Some(_) if current => {
+                        Prediction::from_states(&other.states_at(&times), other.length_m, other.width_m)
+                    }
+                    _ => other.prediction(&times, self.setup.prediction, reference),
+                };
+                predicted.with_braking_slack(&times, slack)
             })
             .collect()
     }
@@ -506,7 +513,7 @@ impl World {
     /// Plans every planning car from the current states (all see the same snapshot); a
     /// selector first picks the ego's weights, and a driven world leaves the ego to its caller.
     fn replan_all(&mut self) {
-        let predictions: Vec<Vec<Prediction>> = (0..self.cars.len())
+        let predictions: Vec<Vec<Prediction>> = (1..self.cars.len())
             .map(|i| if self.cars[i].reactive() { self.predictions_for(i) } else { Vec::new() })
             .collect();
         if let Some((index, weights)) = self.selector.as_ref().map(|s| s.select(self)) {
@@ -514,11 +521,13 @@ impl World {
             self.cars[0].weights = weights;
         }
         let setup = Arc::clone(&self.setup);
-        let skip = usize::from(self.driven);
-        let ego_detail = self.ego_detail;
-        for (car, predictions) in self.cars.iter_mut().zip(&predictions).skip(skip) {
-            let detail = if matches!(car.role, Role::Ego) { ego_detail } else { Detail::Choice };
-            car.replan(&setup, predictions, detail);
+        for (car, predictions) in self.cars.iter_mut().skip(1).zip(&predictions) {
+            car.replan(&setup, predictions, Detail::Choice);
+        }
+        // The ego plans last: with `CurrentPlan` it predicts the plans just made.
+        if !self.driven {
+            let predictions = self.predictions_for(0);
+            self.cars[0].replan(&setup, &predictions, self.ego_detail);
         }
         self.ego_planned = !self.driven;
     }

@@ -1,8 +1,8 @@
 //! `overtake campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd[,rl]
 //! [--policy FILE.safetensors] [--scenarios N] [--seed N] [--threads N] [--scales K=V,...]
-//! [--json]`: the paper's Table I for one track and opponent kind; `rl` runs the trained policy
+//! [--prediction last-plan|current-plan] [--json]`: the paper's Table I for one track and opponent kind; `rl` runs the trained policy
 //! of `--policy` (default: the shipped one); `--scales` changes the planner's cost scalings
-//! for every car (calibration runs). With `--shard K/N [--out FILE.json]` it runs every N-th scenario from the
+//! for every car (calibration runs), `--prediction` how planning cars predict the others. With `--shard K/N [--out FILE.json]` it runs every N-th scenario from the
 //! K-th and writes a part file for `overtake merge`.
 
 use std::collections::BTreeMap;
@@ -29,6 +29,7 @@ const SPEC: Spec = Spec {
         "shard",
         "out",
         "scales",
+        "prediction",
     ],
     flags: &["json"],
 };
@@ -59,6 +60,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     )?;
     let threads = output::threads(&parsed, "campaign")?;
     let costs = inputs::scales(parsed.value("scales"), "campaign")?;
+    let prediction = inputs::prediction(parsed.value("prediction"), "campaign")?;
     let shard = parsed.value("shard").map(Shard::parse).transpose().map_err(|e| format!("campaign: {e}"))?;
     if shard.is_none() && parsed.value("out").is_some() {
         return Err(Failure::usage("campaign: --out FILE goes with --shard K/N (it names the part file)"));
@@ -89,7 +91,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let (id, track) = inputs::track_by_path_or_id(track_arg, "campaign")?;
     let name = track.name().to_owned();
     let config = overtake::planner::PlannerConfig { costs, ..Default::default() };
-    let setup = inputs::setup_with(&id, track, config, "campaign")?;
+    let setup = inputs::setup_with(&id, track, config, prediction, "campaign")?;
     if let Some(shard) = shard {
         let mut inputs_map = BTreeMap::from([(id.clone(), track_identity(track_arg)?)]);
         if let Some(hash) = policy_hash {
@@ -108,12 +110,15 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
                 },
             }],
             inputs: inputs_map,
-            // Parts planned with other scalings are other runs: merge refuses to mix them.
-            options: parsed
-                .value("scales")
-                .map(|_| ("scales".to_owned(), costs.to_text()))
-                .into_iter()
-                .collect(),
+            // Parts planned with other scalings or predictions are other runs: merge refuses
+            // to mix them.
+            options: [
+                parsed.value("scales").map(|_| ("scales".to_owned(), costs.to_text())),
+                parsed.value("prediction").map(|_| ("prediction".to_owned(), prediction.name().to_owned())),
+            ]
+            .into_iter()
+            .flatten()
+            .collect(),
             distance_m: None,
         };
         let setups = BTreeMap::from([(id.clone(), setup)]);
@@ -146,6 +151,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "threads": threads,
             "wall_s": wall_s,
             "scales": costs.to_text(),
+            "prediction": prediction.name(),
             "rows": rows,
         });
         println!("{out}");
@@ -153,6 +159,9 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         println!("{name} ({id}), {scenarios} scenarios per mode, seed {}", spec.seed);
         if parsed.value("scales").is_some() {
             println!("cost scalings {}", costs.to_text());
+        }
+        if parsed.value("prediction").is_some() {
+            println!("prediction {}", prediction.name());
         }
         print!("{}", campaign::table(opponent, &rows));
         println!("wall time {wall_s:.1} s on {threads} threads");

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use overtake::geometry::SmoothLoop;
 use overtake::planner::{CostScales, PlannerConfig, WeightSet};
-use overtake::sim::{Mode, OpponentKind, Setup};
+use overtake::sim::{Mode, OpponentKind, PredictionKind, Setup};
 use overtake::track::{Track, reference, shipped};
 use overtake::vehicle::Vehicle;
 
@@ -80,22 +80,31 @@ pub fn track_by_path_or_id(value: &str, command: &str) -> Result<(String, Track)
     }
 }
 
-/// The world setup of `track` (id `id`) with the default planner grid.
+/// The world setup of `track` (id `id`) with the default planner grid and prediction.
 pub fn setup(id: &str, track: Track, command: &str) -> Result<std::sync::Arc<Setup>, Failure> {
-    setup_with(id, track, PlannerConfig::default(), command)
+    setup_with(id, track, PlannerConfig::default(), PredictionKind::LastPlan, command)
 }
 
-/// The world setup of `track` (id `id`) with the planner grid and cost scalings `config`.
+/// The world setup of `track` (id `id`) with the planner grid and cost scalings `config`, and
+/// planning cars predicting the others by `prediction`.
 pub fn setup_with(
     id: &str,
     track: Track,
     config: PlannerConfig,
+    prediction: PredictionKind,
     command: &str,
 ) -> Result<std::sync::Arc<Setup>, Failure> {
     let name = track.name().to_owned();
     Setup::new(id, track, config)
-        .map(std::sync::Arc::new)
+        .map(|setup| std::sync::Arc::new(setup.with_prediction(prediction)))
         .map_err(|e| Failure::usage(format!("{command}: {name}: {e}")))
+}
+
+/// The prediction named by `--prediction` (default `last-plan`).
+pub fn prediction(value: Option<&str>, command: &str) -> Result<PredictionKind, Failure> {
+    value.map_or(Ok(PredictionKind::LastPlan), |name| {
+        PredictionKind::from_name(name).map_err(|e| Failure::usage(format!("{command}: --prediction: {e}")))
+    })
 }
 
 /// A mode name (`nr`, `ag`, `cd`) or `custom` with `weights`.

@@ -58,14 +58,16 @@ commands:
                                                 run one scenario; print its metrics, link and digest
   campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd[,rl] [--policy FILE]
       [--scenarios N] [--seed N] [--threads N] [--scales K=V,...] [--shard K/N [--out PART.json]]
-      [--json]                                  the paper's Table I for one track and opponent kind
+      [--prediction last-plan|current-plan] [--json]
+                                                the paper's Table I for one track and opponent kind
   reproduce --tracks DIR [--quick] [--out FILE.md] [--shard K/N] [--threads N] [--policy FILE]
       [--scenarios N] [--distance M] [--wasm-timings FILE] [--json]
                                                 the paper's Tables I-III, runtime and a sweep of DIR
   merge PARTS... [--out FILE.md] [--json]       combine the part files of --shard runs
   train [--track FILE|ID,...] [--steps N] [--envs N] [--seed N] [--threads N] --out FILE.safetensors
       [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] [--init FILE]
-      [--learning-rate X] [--closeness-penalty X] [--braking-starts F] [--log FILE.jsonl] [--json]
+      [--learning-rate X] [--closeness-penalty X] [--braking-starts F] [--log FILE.jsonl]
+      [--prediction last-plan|current-plan] [--json]
                                                 train the RL behaviour selector with PPO
   select --policies FILE[,FILE...] [--scenarios N] [--seed N] [--threads N]
       [--max-time-ratio R] [--json]

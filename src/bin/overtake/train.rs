@@ -1,11 +1,12 @@
 //! `overtake train --track FILE|ID[,…] [--steps N] [--envs N] [--seed N] [--threads N]
 //! [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] [--init FILE]
 //! [--learning-rate X] [--closeness-penalty X] [--braking-starts F] --out FILE.safetensors
-//! [--log FILE.jsonl] [--json]`: trains the RL behaviour selector with PPO on the given tracks
+//! [--log FILE.jsonl] [--prediction last-plan|current-plan] [--json]`: trains the RL behaviour selector with PPO on the given tracks
 //! (default: the project's own training tracks) and writes the checkpoint, and with
 //! `--save-every` a snapshot `FILE-<env steps>.safetensors` each time another N env steps are done. `--init` fine-tunes a checkpoint instead of starting
 //! from fresh weights. `--braking-starts F` starts that share of the episodes 80–300 m before a
-//! braking zone instead of anywhere on the lap.
+//! braking zone instead of anywhere on the lap. `--prediction` is how the cars of the training
+//! worlds predict the others.
 
 use std::io::Write;
 use std::path::Path;
@@ -34,6 +35,7 @@ const SPEC: Spec = Spec {
         "learning-rate",
         "closeness-penalty",
         "braking-starts",
+        "prediction",
     ],
     flags: &["json", "respawn"],
 };
@@ -82,6 +84,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         1e-9..=MAX_LEARNING_RATE,
         "a number",
     )?;
+    let prediction = inputs::prediction(parsed.value("prediction"), "train")?;
     let init = parsed.value("init").map(read_init).transpose()?;
     let mut setups = Vec::new();
     let mut ids = Vec::new();
@@ -90,7 +93,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let default = overtake::rl::training::TRAINING_TRACKS.join(",");
     for value in parsed.value("track").unwrap_or(&default).split(',') {
         let (id, track) = inputs::track_by_path_or_id(value.trim(), "train")?;
-        setups.push(inputs::setup(&id, track, "train")?);
+        let config = overtake::planner::PlannerConfig::default();
+        setups.push(inputs::setup_with(&id, track, config, prediction, "train")?);
         ids.push(id);
     }
     let log_path = parsed.value("log").map_or_else(|| Path::new(out).with_extension("jsonl"), Into::into);
@@ -159,6 +163,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "failure_penalty": failure,
             "closeness_penalty": closeness,
             "braking_starts": braking_starts,
+            "prediction": prediction.name(),
             "wall_s": wall_s,
             "snapshots": snapshots,
             "init": init_summary,
