@@ -2,9 +2,10 @@
 //! at which the ego last had a feasible candidate free of predicted overlap, how many steps
 //! before the contact that was, how many fallback steps (no feasible candidate) came after it,
 //! and the ego's and opponent's states at both steps. Run with
-//! `cargo run --release --example contacts -- TRACK raceline|reactive nr|ag|cd|rl[:POLICY] [SCENARIOS] [SEED] [SCALES]`
-//! (defaults 40, 1 and none, the campaign's own scenarios; SCALES is the text of `campaign
-//! --scales`, e.g. `k_n=0.1,pinch=2.5`). Mode `rl` runs the shipped policy, `rl:FILE` another
+//! `cargo run --release --example contacts -- TRACK raceline|reactive nr|ag|cd|rl[:POLICY] [SCENARIOS] [SEED] [SCALES] [PREDICTION]`
+//! (defaults 40, 1, none and `last-plan`, the campaign's own scenarios; SCALES is the text of
+//! `campaign --scales`, e.g. `k_n=0.1,pinch=2.5`, or `-` for none, and PREDICTION a name of
+//! `campaign --prediction`). Mode `rl` runs the shipped policy, `rl:FILE` another
 //! checkpoint; each contact then also lists the weight set the policy chose at its last steps,
 //! and the end a tally of the set in use at the contacts. The README's simulator calibration
 //! and RL evaluation quote it.
@@ -23,12 +24,12 @@ fn run() -> Result<(), String> {
     use overtake::rl::PolicySelector;
     use overtake::sim::campaign::{self, CampaignSpec};
     use overtake::sim::scenario::{Mode, OpponentKind};
-    use overtake::sim::{Setup, WeightSelector, World};
+    use overtake::sim::{PredictionKind, Setup, WeightSelector, World};
     use overtake::track::Track;
     use std::sync::Arc;
 
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: contacts TRACK raceline|reactive nr|ag|cd|rl[:POLICY] [SCENARIOS] [SEED] [SCALES]";
+    let usage = "usage: contacts TRACK raceline|reactive nr|ag|cd|rl[:POLICY] [SCENARIOS] [SEED] [SCALES] [PREDICTION]";
     let [path, opponent, mode, ..] = args.as_slice() else { return Err(usage.into()) };
     let number = |i: usize, default: u64, name: &str| -> Result<u64, String> {
         args.get(i).map_or(Ok(default), |v| v.parse().map_err(|_| format!("{name}: not a count: {v:?}")))
@@ -62,11 +63,15 @@ fn run() -> Result<(), String> {
         ),
     };
     let track = Track::load(std::path::Path::new(path)).map_err(|e| format!("track {path}: {e}"))?;
-    let costs = match args.get(5) {
-        Some(text) => CostScales::default().with_overrides(text).map_err(|e| format!("SCALES: {e}"))?,
-        None => CostScales::default(),
+    let costs = match args.get(5).map(String::as_str) {
+        Some(text) if text != "-" => {
+            CostScales::default().with_overrides(text).map_err(|e| format!("SCALES: {e}"))?
+        }
+        _ => CostScales::default(),
     };
-    let setup = Arc::new(Setup::new("contacts", track, PlannerConfig { costs, ..PlannerConfig::default() })?);
+    let prediction = args.get(6).map_or(Ok(PredictionKind::LastPlan), |p| PredictionKind::from_name(p))?;
+    let config = PlannerConfig { costs, ..PlannerConfig::default() };
+    let setup = Arc::new(Setup::new("contacts", track, config)?.with_prediction(prediction));
     let spec = CampaignSpec { scenarios, seed, opponent, modes: vec![mode], threads: 1 };
     let line = setup.ego_reference.line();
     let mut gaps = Vec::new();
