@@ -122,29 +122,30 @@ fn campaign_prints_rows_with_the_contract_fields() {
     assert!(text.contains("| Nominal Racing |") && text.contains("Non-reactive"), "{text}");
 }
 
+/// `campaign --json` on the oval against the reactive car in mode ag, with `extra` options.
+fn ag_campaign(scenarios: &str, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec![
+        "campaign",
+        "--track",
+        "oval",
+        "--opponent",
+        "reactive",
+        "--modes",
+        "ag",
+        "--scenarios",
+        scenarios,
+    ];
+    args.extend(extra);
+    args.push("--json");
+    json(&overtake(&args))
+}
+
 /// `--scales` reaches the planner of every car: the JSON names the scalings used, and a huge
 /// raceline factor changes the run (the ego holds the raceline instead of pulling out).
 #[test]
 fn campaign_scales_are_used_and_reported() {
-    let run = |scales: Option<&str>| {
-        let mut args = vec![
-            "campaign",
-            "--track",
-            "oval",
-            "--opponent",
-            "reactive",
-            "--modes",
-            "ag",
-            "--scenarios",
-            "1",
-            "--json",
-        ];
-        if let Some(s) = scales {
-            args.extend(["--scales", s]);
-        }
-        json(&overtake(&args))
-    };
-    let (plain, scaled) = (run(None), run(Some("raceline=1000, pinch=1.5")));
+    let (plain, scaled) =
+        (ag_campaign("1", &[]), ag_campaign("1", &["--scales", "raceline=1000, pinch=1.5"]));
     let text = scaled["scales"].as_str().unwrap();
     assert!(text.contains(",raceline=1000,pinch=1.5"), "{text}");
     let expected =
@@ -157,28 +158,10 @@ fn campaign_scales_are_used_and_reported() {
 /// run changes; the default is reported as `last-plan`.
 #[test]
 fn campaign_prediction_is_used_and_reported() {
-    let run = |prediction: Option<&str>| {
-        let mut args = vec![
-            "campaign",
-            "--track",
-            "oval",
-            "--opponent",
-            "reactive",
-            "--modes",
-            "ag",
-            "--scenarios",
-            "2",
-            "--json",
-        ];
-        if let Some(p) = prediction {
-            args.extend(["--prediction", p]);
-        }
-        json(&overtake(&args))
-    };
-    let (plain, current) = (run(None), run(Some("current-plan")));
+    let (plain, current) = (ag_campaign("2", &[]), ag_campaign("2", &["--prediction", "current-plan"]));
     assert_eq!(plain["prediction"], "last-plan");
     assert_eq!(current["prediction"], "current-plan");
-    assert_eq!(run(Some("last-plan"))["rows"], plain["rows"]);
+    assert_eq!(ag_campaign("2", &["--prediction", "last-plan"])["rows"], plain["rows"]);
     assert_ne!(plain["rows"], current["rows"], "the prediction changed nothing: {plain} / {current}");
 }
 
