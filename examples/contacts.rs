@@ -69,7 +69,7 @@ fn run() -> Result<(), String> {
         }
         _ => CostScales::default(),
     };
-    let prediction = args.get(6).map_or(Ok(PredictionKind::LastPlan), |p| PredictionKind::from_name(p))?;
+    let prediction = args.get(6).map_or(Ok(PredictionKind::default()), |p| PredictionKind::from_name(p))?;
     let config = PlannerConfig { costs, ..PlannerConfig::default() };
     let setup = Arc::new(Setup::new("contacts", track, config)?.with_prediction(prediction));
     let spec = CampaignSpec { scenarios, seed, opponent, modes: vec![mode], threads: 1 };

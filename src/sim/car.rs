@@ -9,7 +9,7 @@ use crate::planner::{
 use crate::vehicle::Vehicle;
 
 /// How planning cars predict the others.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PredictionKind {
     /// Constant speed along the current lateral offset.
@@ -18,11 +18,13 @@ pub enum PredictionKind {
     /// [`Prediction::along_profile`]).
     SpeedProfile,
     /// The rest of the other car's last plan, extrapolated by its polynomials past that plan's
-    /// horizon (the paper's "fixed future path" of an opponent).
+    /// horizon (the paper's "fixed future path" of an opponent). The default.
+    #[default]
     LastPlan,
-    /// For the ego: each opponent's plan made at this step, from the same snapshot. Opponents
-    /// plan first (against the ego's last plan), so the ego answers the move they make now
-    /// instead of the one they made a step ago. Opponents predict as with `LastPlan`.
+    /// The plan the other car has made at this step, from the same snapshot (its last plan
+    /// until it has made one). The world gives it to the ego alone: opponents plan first
+    /// (against the ego's last plan) and predict as with `LastPlan`, so the ego answers the
+    /// move they make now instead of the one they made a step ago.
     CurrentPlan,
 }
 
@@ -149,6 +151,9 @@ impl Car {
         match (kind, &self.continuation) {
             (PredictionKind::SpeedProfile, _) => {
                 Prediction::along_profile(&self.state, times, reference, self.length_m, self.width_m)
+            }
+            (PredictionKind::CurrentPlan, _) if self.plan.is_some() => {
+                Prediction::from_states(&self.states_at(times), self.length_m, self.width_m)
             }
             (PredictionKind::LastPlan | PredictionKind::CurrentPlan, Some(c)) => {
                 let states: Vec<FrenetState> =

@@ -61,7 +61,7 @@ impl Setup {
             ego_reference,
             opponent_reference,
             config,
-            prediction: PredictionKind::LastPlan,
+            prediction: PredictionKind::default(),
         })
     }
 

@@ -493,20 +493,16 @@ impl World {
         let reference = self.cars[index].reference(&self.setup);
         // Only the ego leaves room for a car ahead braking harder than predicted.
         let slack = if index == 0 { self.setup.config.costs.ego_braking_slack_mps2 } else { 0.0 };
-        let current = index == 0 && self.setup.prediction == PredictionKind::CurrentPlan;
+        // Opponents plan before the ego, so only the ego can see plans made at this step.
+        let kind = match self.setup.prediction {
+            PredictionKind::CurrentPlan if index != 0 => PredictionKind::LastPlan,
+            kind => kind,
+        };
         self.cars
             .iter()
             .enumerate()
             .filter(|&(j, _)| j != index)
-            .map(|(_, other)| {
-                let predicted = match &other.plan {
-                    Some(_) if current => {
-                        Prediction::from_states(&other.states_at(&times), other.length_m, other.width_m)
-                    }
-                    _ => other.prediction(&times, self.setup.prediction, reference),
-                };
-                predicted.with_braking_slack(&times, slack)
-            })
+            .map(|(_, other)| other.prediction(&times, kind, reference).with_braking_slack(&times, slack))
             .collect()
     }
 

@@ -82,7 +82,7 @@ pub fn track_by_path_or_id(value: &str, command: &str) -> Result<(String, Track)
 
 /// The world setup of `track` (id `id`) with the default planner grid and prediction.
 pub fn setup(id: &str, track: Track, command: &str) -> Result<std::sync::Arc<Setup>, Failure> {
-    setup_with(id, track, PlannerConfig::default(), PredictionKind::LastPlan, command)
+    setup_with(id, track, PlannerConfig::default(), PredictionKind::default(), command)
 }
 
 /// The world setup of `track` (id `id`) with the planner grid and cost scalings `config`, and
@@ -102,7 +102,7 @@ pub fn setup_with(
 
 /// The prediction named by `--prediction` (default `last-plan`).
 pub fn prediction(value: Option<&str>, command: &str) -> Result<PredictionKind, Failure> {
-    value.map_or(Ok(PredictionKind::LastPlan), |name| {
+    value.map_or(Ok(PredictionKind::default()), |name| {
         PredictionKind::from_name(name).map_err(|e| Failure::usage(format!("{command}: --prediction: {e}")))
     })
 }
