@@ -3,7 +3,7 @@
 //! before the contact that was, how many fallback steps (no feasible candidate) came after it,
 //! and the ego's and opponent's states at both steps. Run with
 //! `cargo run --release --example contacts -- TRACK raceline|reactive nr|ag|cd|rl[:POLICY] [SCENARIOS] [SEED] [SCALES] [PREDICTION]`
-//! (defaults 40, 1, none and `last-plan`, the campaign's own scenarios; SCALES is the text of
+//! (defaults 40, 1, none and `current-plan`, the campaign's own scenarios; SCALES is the text of
 //! `campaign --scales`, e.g. `k_n=0.1,pinch=2.5`, or `-` for none, and PREDICTION a name of
 //! `campaign --prediction`). Mode `rl` runs the shipped policy, `rl:FILE` another
 //! checkpoint; each contact then also lists the weight set the policy chose at its last steps,

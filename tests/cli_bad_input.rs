@@ -226,6 +226,10 @@ const CASES: &[Case] = &[
         &["--max-time-ratio", "fast"],
     ),
     case(&["select", "--policies", "Cargo.toml"], &["--policies", "Cargo.toml"]),
+    case(
+        &["select", "--policies", "www/policies/overtake-rl.safetensors", "--prediction", "oracle"],
+        &["--prediction", "`oracle`", "last-plan"],
+    ),
     case(&["select", "--policies", "{tmp}/missing.safetensors"], &["--policies", "missing.safetensors"]),
     case(&["select", "--policies", "www/policies/overtake-rl.safetensors,"], &["--policies", "empty entry"]),
     case(

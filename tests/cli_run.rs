@@ -28,7 +28,7 @@ fn run_prints_the_contract_fields_and_the_links_digest() {
         assert!(!out[field].is_null() || field == "lap_time_s", "{field} missing: {out}");
     }
     assert_eq!(out["link"], OVAL_LINK);
-    assert_eq!(out["digest"], "1892c2c94d598d88");
+    assert_eq!(out["digest"], "85eed6d36e74c563");
     assert_eq!(
         out["overtakes"].as_u64().unwrap() as usize,
         out["overtake_times_s"].as_array().unwrap().len()
@@ -155,14 +155,14 @@ fn campaign_scales_are_used_and_reported() {
 }
 
 /// `--prediction current-plan` reaches the ego: the JSON names it, and against a reactive car the
-/// run changes; the default is reported as `last-plan`.
+/// run changes; the default is reported as `current-plan`.
 #[test]
 fn campaign_prediction_is_used_and_reported() {
-    let (plain, current) = (ag_campaign("2", &[]), ag_campaign("2", &["--prediction", "current-plan"]));
-    assert_eq!(plain["prediction"], "last-plan");
-    assert_eq!(current["prediction"], "current-plan");
-    assert_eq!(ag_campaign("2", &["--prediction", "last-plan"])["rows"], plain["rows"]);
-    assert_ne!(plain["rows"], current["rows"], "the prediction changed nothing: {plain} / {current}");
+    let (plain, last) = (ag_campaign("2", &[]), ag_campaign("2", &["--prediction", "last-plan"]));
+    assert_eq!(plain["prediction"], "current-plan");
+    assert_eq!(last["prediction"], "last-plan");
+    assert_eq!(ag_campaign("2", &["--prediction", "current-plan"])["rows"], plain["rows"]);
+    assert_ne!(plain["rows"], last["rows"], "the prediction changed nothing: {plain} / {last}");
 }
 
 #[test]

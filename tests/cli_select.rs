@@ -36,6 +36,27 @@ fn select_scores_each_policy_on_every_validation_set_and_names_the_least_collidi
     assert_eq!(policies[0]["rows"], policies[1]["rows"]);
     assert_eq!(policies[0]["hash"], policies[1]["hash"]);
     assert_eq!(json["selected"], shipped);
+    assert_eq!(json["prediction"], "current-plan");
+}
+
+/// `--prediction` reaches the validation campaigns: the JSON names it and the rows change.
+#[test]
+fn select_uses_the_prediction_it_is_given() {
+    let shipped = "www/policies/overtake-rl.safetensors";
+    let select = |prediction: &str| -> serde_json::Value {
+        let out = Command::new(env!("CARGO_BIN_EXE_overtake"))
+            .args(["select", "--policies", shipped, "--scenarios", "4", "--threads", "2", "--json"])
+            .args(["--prediction", prediction])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let (last, current) = (select("last-plan"), select("current-plan"));
+    assert_eq!(last["prediction"], "last-plan");
+    assert_eq!(current["prediction"], "current-plan");
+    assert_ne!(last["policies"][0]["rows"], current["policies"][0]["rows"], "{last} / {current}");
 }
 
 #[test]

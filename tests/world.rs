@@ -166,7 +166,7 @@ fn campaign_rows_summarise_the_scenarios() {
 
 /// The digest of the paper's scenario on the oval over 600 m (reactive opponent 60 m ahead, NR):
 /// pinned so a native run, a Node run and the page must all reproduce it bit for bit.
-const OVAL_PAPER_DIGEST: &str = "1892c2c94d598d88";
+const OVAL_PAPER_DIGEST: &str = "85eed6d36e74c563";
 
 #[wasm_bindgen_test(unsupported = test)]
 fn the_paper_scenario_on_the_oval_has_its_golden_digest() {
@@ -180,7 +180,9 @@ fn the_paper_scenario_on_the_oval_has_its_golden_digest() {
 
 /// The ego's braking slack changes the ego's drive alone. A reactive car 12 m behind the ego
 /// (a lap less 12 m ahead) has the ego ahead of it all run: with the slack the run is the same
-/// to the bit. A car 40 m ahead of an ego that is closing on it changes the run.
+/// to the bit. A car 60 m ahead (the paper's start) changes the run. (Under the ego's
+/// `current-plan` prediction, a car 40 m ahead at 30 m/s no longer does: the ego never comes
+/// near enough for the slack to change its choice.)
 #[wasm_bindgen_test(unsupported = test)]
 fn the_braking_slack_is_the_egos_alone() {
     let plain = oval();
@@ -201,7 +203,7 @@ fn the_braking_slack_is_the_egos_alone() {
     let (behind_plain, ends) = digest(&plain, lap - 12.0, None);
     assert!(ends.1 - lap < ends.0, "the car behind got ahead: {ends:?}");
     assert_eq!(digest(&slack, lap - 12.0, None).0, behind_plain);
-    assert_ne!(digest(&slack, 40.0, Some(30.0)).0, digest(&plain, 40.0, Some(30.0)).0);
+    assert_ne!(digest(&slack, 60.0, None).0, digest(&plain, 60.0, None).0);
 }
 
 /// The ego's plan from its current state against `predictions` of the opponents, as the world

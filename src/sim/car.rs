@@ -18,13 +18,13 @@ pub enum PredictionKind {
     /// [`Prediction::along_profile`]).
     SpeedProfile,
     /// The rest of the other car's last plan, extrapolated by its polynomials past that plan's
-    /// horizon (the paper's "fixed future path" of an opponent). The default.
-    #[default]
+    /// horizon (the paper's "fixed future path" of an opponent): one step old for the ego.
     LastPlan,
     /// The plan the other car has made at this step, from the same snapshot (its last plan
     /// until it has made one). The world gives it to the ego alone: opponents plan first
     /// (against the ego's last plan) and predict as with `LastPlan`, so the ego answers the
-    /// move they make now instead of the one they made a step ago.
+    /// move they make now instead of the one they made a step ago. The default.
+    #[default]
     CurrentPlan,
 }
 

@@ -70,7 +70,7 @@ commands:
       [--prediction last-plan|current-plan] [--json]
                                                 train the RL behaviour selector with PPO
   select --policies FILE[,FILE...] [--scenarios N] [--seed N] [--threads N]
-      [--max-time-ratio R] [--json]
+      [--max-time-ratio R] [--prediction last-plan|current-plan] [--json]
                                                 rank policies on our own tracks, name the best
   raceline --track FILE [--vehicle FILE] --out FILE.json
                                                 optimise the raceline, write a track file caching it

@@ -1,9 +1,10 @@
 //! `overtake select --policies FILE[,FILE…] [--scenarios N] [--seed N] [--threads N]
-//! [--max-time-ratio R] [--json]`: runs each policy's RL campaigns on the validation sets of our
+//! [--max-time-ratio R] [--prediction last-plan|current-plan] [--json]`: runs each policy's RL campaigns on the validation sets of our
 //! own training tracks (`rl::validation::VALIDATION_SETS`) and names the one with the fewest
 //! collisions, so a policy can be chosen among snapshots and seeds with the real circuits left
 //! unseen. With `--max-time-ratio`, NR runs the same sets as a baseline and only policies whose
-//! overtakes take at most R × NR's time are eligible.
+//! overtakes take at most R × NR's time are eligible. `--prediction` is how the ego predicts the
+//! opponents, as in `campaign`.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -17,8 +18,10 @@ use crate::failure::Failure;
 use crate::output::MAX_SCENARIOS;
 use crate::{inputs, output};
 
-const SPEC: Spec =
-    Spec { options: &["policies", "scenarios", "seed", "threads", "max-time-ratio"], flags: &["json"] };
+const SPEC: Spec = Spec {
+    options: &["policies", "scenarios", "seed", "threads", "max-time-ratio", "prediction"],
+    flags: &["json"],
+};
 
 /// Scenarios per set by default: 300 per policy in all, about 50 s on 2 cores.
 const DEFAULT_SCENARIOS: usize = 100;
@@ -38,6 +41,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         .value("max-time-ratio")
         .map(|_| parsed.parse_within("select", "max-time-ratio", 1.0, 0.01..=100.0, "a number"))
         .transpose()?;
+    let prediction = inputs::prediction(parsed.value("prediction"), "select")?;
     // Every checkpoint is read and checked before any campaign runs.
     let paths: Vec<&str> = list.split(',').map(str::trim).collect();
     if paths.iter().any(|p| p.is_empty()) {
@@ -58,7 +62,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             Some(j) => Arc::clone(&setups[j]),
             None => {
                 let (id, track) = inputs::track_by_path_or_id(set.track, "select")?;
-                inputs::setup(&id, track, "select")?
+                inputs::setup_with(&id, track, Default::default(), prediction, "select")?
             }
         };
         setups.push(setup);
@@ -120,6 +124,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "policies": entries,
             "selected": selected,
             "max_time_ratio": max_ratio,
+            "prediction": prediction.name(),
             "baseline": baseline.as_ref().map(|rows| serde_json::json!({ "mode": "nr", "rows": rows })),
             "wall_s": wall_s,
         });
@@ -128,7 +133,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         let heads: Vec<String> =
             VALIDATION_SETS.iter().map(|s| format!("{} {}", s.track, s.opponent.name())).collect();
         println!(
-            "{scenarios} scenarios per set, seed {seed}; each set: collision %, overtake time s, overtakes/lap"
+            "{scenarios} scenarios per set, seed {seed}, prediction {}; each set: collision %, overtake time s, overtakes/lap",
+            prediction.name()
         );
         println!("| policy | {} | mean collision % | time / NR |", heads.join(" | "));
         println!("|---|{}---|---|", "---|".repeat(heads.len()));
