@@ -163,6 +163,7 @@ fn campaign_prediction_is_used_and_reported() {
     assert_eq!(last["prediction"], "last-plan");
     assert_eq!(ag_campaign("2", &["--prediction", "current-plan"])["rows"], plain["rows"]);
     assert_ne!(plain["rows"], last["rows"], "the prediction changed nothing: {plain} / {last}");
+    assert_eq!(ag_campaign("2", &["--prediction", "response"])["prediction"], "response");
 }
 
 #[test]

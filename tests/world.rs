@@ -209,6 +209,12 @@ fn the_braking_slack_is_the_egos_alone() {
 /// The ego's plan from its current state against `predictions` of the opponents, as the world
 /// makes it: (chosen candidate, its total cost).
 fn ego_plan_against(setup: &Setup, ego: &Car, predictions: &[Prediction]) -> (usize, f64) {
+    let plan = ego_plan(setup, ego, predictions);
+    (plan.chosen, plan.candidates.total[plan.chosen])
+}
+
+/// The ego's whole plan from its current state against `predictions`, as the world makes it.
+fn ego_plan(setup: &Setup, ego: &Car, predictions: &[Prediction]) -> planner::Plan {
     let request = PlanRequest {
         reference: &setup.ego_reference,
         vehicle: &setup.ego_vehicle,
@@ -218,8 +224,7 @@ fn ego_plan_against(setup: &Setup, ego: &Car, predictions: &[Prediction]) -> (us
         weights: &ego.weights,
         continuation: ego.continuation.as_ref(),
     };
-    let plan = planner::plan_detailed(&request, Detail::Choice);
-    (plan.chosen, plan.candidates.total[plan.chosen])
+    planner::plan_detailed(&request, Detail::Choice)
 }
 
 #[wasm_bindgen_test(unsupported = test)]
@@ -251,5 +256,64 @@ fn with_current_plan_the_ego_answers_the_plans_the_opponents_made_this_step() {
     assert!(
         stale_differs > 20,
         "the last plans gave the same choice in all but {stale_differs} of {steps} steps"
+    );
+}
+
+/// With `response`, inside the opponent's interaction zone the ego plans against the
+/// opponent's current plan and against its answer to the ego's first plan: the opponent a step
+/// along its plan, planning against that plan. The test works the answer out itself; outside
+/// the zone the ego plans as with `current-plan`.
+#[wasm_bindgen_test(unsupported = test)]
+fn with_response_the_ego_also_answers_how_the_opponent_would_answer_its_plan() {
+    let setup = Arc::new((*oval()).clone().with_prediction(PredictionKind::Response));
+    let times = setup.config.times();
+    let later: Vec<f64> = times.iter().map(|t| t + PLANNING_STEP_S).collect();
+    let line = setup.ego_reference.line();
+    let mut scenario = scenario(
+        Mode::Ag,
+        OpponentStart { kind: OpponentKind::Reactive, gap_m: 30.0, n_m: 0.0, v_mps: None },
+    );
+    scenario.respawn = false;
+    scenario.distance_m = Some(1500.0);
+    let mut world = World::new(Arc::clone(&setup), &scenario).unwrap();
+    let (mut steps, mut answered, mut answer_mattered) = (0, 0, 0);
+    while world.end.is_none() {
+        let (ego, opponent) = (&world.cars[0], &world.cars[1]);
+        let current =
+            Prediction::from_states(&opponent.states_at(&times), opponent.length_m, opponent.width_m);
+        let first = ego_plan(&setup, ego, std::slice::from_ref(&current));
+        let made = ego.plan.as_ref().map(|p| (p.chosen, p.candidates.total[p.chosen].to_bits())).unwrap();
+        let expected = if overtake::sim::zone::in_zone(line.delta_s(opponent.state.s, ego.state.s)) {
+            let ego_later: Vec<_> = later.iter().map(|&t| first.state_at(t)).collect();
+            let mut next = opponent.clone();
+            next.advance(PLANNING_STEP_S);
+            next.replan(
+                &setup,
+                &[Prediction::from_states(&ego_later, ego.length_m, ego.width_m)],
+                Detail::Choice,
+            );
+            let answer: Vec<_> = (times.iter())
+                .map(|&t| {
+                    let plan = if t < PLANNING_STEP_S { opponent.plan.as_ref() } else { next.plan.as_ref() };
+                    plan.unwrap().state_at(if t < PLANNING_STEP_S { t } else { t - PLANNING_STEP_S })
+                })
+                .collect();
+            let answer = Prediction::from_states(&answer, opponent.length_m, opponent.width_m);
+            answered += 1;
+            let both = ego_plan_against(&setup, ego, &[current, answer]);
+            answer_mattered += usize::from(both != (first.chosen, first.candidates.total[first.chosen]));
+            both
+        } else {
+            (first.chosen, first.candidates.total[first.chosen])
+        };
+        assert_eq!(made, (expected.0, expected.1.to_bits()), "step {steps}");
+        steps += 1;
+        world.step();
+    }
+    assert!(steps > 50 && answered > 20, "{answered} of {steps} steps in the zone");
+    // The answers change the ego's choice, so the test can tell the two predictions apart.
+    assert!(
+        answer_mattered > 5,
+        "the answer changed the choice in only {answer_mattered} of {answered} steps"
     );
 }

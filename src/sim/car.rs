@@ -26,15 +26,21 @@ pub enum PredictionKind {
     /// move they make now instead of the one they made a step ago. The default.
     #[default]
     CurrentPlan,
+    /// `CurrentPlan`, and also how each reactive opponent in the ego's interaction zone would
+    /// answer the ego's plan at the next step: the world plans that answer (from the opponent's
+    /// state a step along its current plan, against the ego's plan) and the ego plans again
+    /// against both. Opponents predict as with `LastPlan`.
+    Response,
 }
 
 impl PredictionKind {
     /// Every kind, in the order of [`PredictionKind::name`]'s list.
-    pub const ALL: [PredictionKind; 4] = [
+    pub const ALL: [PredictionKind; 5] = [
         PredictionKind::ConstantSpeed,
         PredictionKind::SpeedProfile,
         PredictionKind::LastPlan,
         PredictionKind::CurrentPlan,
+        PredictionKind::Response,
     ];
 
     /// Its name on the command line and in JSON (`last-plan`, ...).
@@ -44,6 +50,7 @@ impl PredictionKind {
             PredictionKind::SpeedProfile => "speed-profile",
             PredictionKind::LastPlan => "last-plan",
             PredictionKind::CurrentPlan => "current-plan",
+            PredictionKind::Response => "response",
         }
     }
 
@@ -152,10 +159,10 @@ impl Car {
             (PredictionKind::SpeedProfile, _) => {
                 Prediction::along_profile(&self.state, times, reference, self.length_m, self.width_m)
             }
-            (PredictionKind::CurrentPlan, _) if self.plan.is_some() => {
+            (PredictionKind::CurrentPlan | PredictionKind::Response, _) if self.plan.is_some() => {
                 Prediction::from_states(&self.states_at(times), self.length_m, self.width_m)
             }
-            (PredictionKind::LastPlan | PredictionKind::CurrentPlan, Some(c)) => {
+            (PredictionKind::LastPlan | PredictionKind::CurrentPlan | PredictionKind::Response, Some(c)) => {
                 let states: Vec<FrenetState> =
                     times.iter().map(|&t| FrenetState::along(&c.lon, &c.lat, t)).collect();
                 Prediction::from_states(&states, self.length_m, self.width_m)

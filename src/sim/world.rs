@@ -13,6 +13,7 @@ use super::scenario::{Mode, OpponentKind, OpponentStart, Scenario};
 use super::selector::WeightSelector;
 use super::setup::Setup;
 use super::trace::TraceRow;
+use super::zone::in_zone;
 use crate::planner::{Detail, FrenetState, PLANNING_STEP_S, Prediction, ReferenceLine, WeightSet};
 use crate::rng::Rng;
 use crate::vehicle::Vehicle;
@@ -286,9 +287,7 @@ impl World {
     pub fn show_candidates(&mut self, on: bool) {
         self.ego_detail = if on { Detail::Full } else { Detail::Choice };
         if on && self.cars[0].plan.is_some() {
-            let predictions = self.predictions_for(0);
-            let setup = Arc::clone(&self.setup);
-            self.cars[0].replan(&setup, &predictions, self.ego_detail);
+            self.plan_ego();
         }
     }
 
@@ -296,9 +295,7 @@ impl World {
     /// [`World::driven`] world: the caller's action for the coming step).
     pub fn set_ego_weights(&mut self, weights: WeightSet) {
         self.cars[0].weights = weights;
-        let predictions = self.predictions_for(0);
-        let setup = Arc::clone(&self.setup);
-        self.cars[0].replan(&setup, &predictions, self.ego_detail);
+        self.plan_ego();
         self.ego_planned = true;
     }
 
@@ -495,7 +492,7 @@ impl World {
         let slack = if index == 0 { self.setup.config.costs.ego_braking_slack_mps2 } else { 0.0 };
         // Opponents plan before the ego, so only the ego can see plans made at this step.
         let kind = match self.setup.prediction {
-            PredictionKind::CurrentPlan if index != 0 => PredictionKind::LastPlan,
+            PredictionKind::CurrentPlan | PredictionKind::Response if index != 0 => PredictionKind::LastPlan,
             kind => kind,
         };
         self.cars
@@ -522,10 +519,62 @@ impl World {
         }
         // The ego plans last: with `CurrentPlan` it predicts the plans just made.
         if !self.driven {
-            let predictions = self.predictions_for(0);
-            self.cars[0].replan(&setup, &predictions, self.ego_detail);
+            self.plan_ego();
         }
         self.ego_planned = !self.driven;
+    }
+
+    /// Plans the ego's current step against the others' predictions; with
+    /// [`PredictionKind::Response`], then again against those and the answers of the reactive
+    /// opponents near it to the plan it made first.
+    fn plan_ego(&mut self) {
+        let setup = Arc::clone(&self.setup);
+        let mut predictions = self.predictions_for(0);
+        self.cars[0].replan(&setup, &predictions, self.ego_detail);
+        if setup.prediction == PredictionKind::Response {
+            let answers = self.answers_to_ego();
+            if !answers.is_empty() {
+                predictions.extend(answers);
+                self.cars[0].replan(&setup, &predictions, self.ego_detail);
+            }
+        }
+    }
+
+    /// How each reactive opponent in the ego's interaction zone would plan at the next step if
+    /// the ego kept its current plan: from its state a step along its own current plan, against
+    /// the ego's and the others' plans from there, as each would see them as last plans then.
+    /// Each answer is over the ego's times: the opponent's current plan for the first step,
+    /// then the answer.
+    fn answers_to_ego(&self) -> Vec<Prediction> {
+        let times = self.setup.config.times();
+        let later: Vec<f64> = times.iter().map(|t| t + PLANNING_STEP_S).collect();
+        let line = self.setup.ego_reference.line();
+        let ego_s = self.cars[0].state.s;
+        let mut answers = Vec::new();
+        for (i, car) in self.cars.iter().enumerate().skip(1) {
+            let Some(plan) = car.plan.as_ref() else { continue };
+            if !car.reactive() || !in_zone(line.delta_s(car.state.s, ego_s)) {
+                continue;
+            }
+            let others: Vec<Prediction> = (self.cars.iter().enumerate())
+                .filter(|&(j, _)| j != i)
+                .map(|(_, other)| {
+                    Prediction::from_states(&other.states_at(&later), other.length_m, other.width_m)
+                })
+                .collect();
+            let mut next = car.clone();
+            next.advance(PLANNING_STEP_S);
+            next.replan(&self.setup, &others, Detail::Choice);
+            let Some(answer) = next.plan.as_ref() else { continue };
+            let states: Vec<FrenetState> = times
+                .iter()
+                .map(|&t| {
+                    if t < PLANNING_STEP_S { plan.state_at(t) } else { answer.state_at(t - PLANNING_STEP_S) }
+                })
+                .collect();
+            answers.push(Prediction::from_states(&states, car.length_m, car.width_m));
+        }
+        answers
     }
 
     /// Adds every car's row at the current step to the trace.

@@ -1,6 +1,6 @@
 //! `overtake campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd[,rl]
 //! [--policy FILE.safetensors] [--scenarios N] [--seed N] [--threads N] [--scales K=V,...]
-//! [--prediction last-plan|current-plan] [--json]`: the paper's Table I for one track and opponent kind; `rl` runs the trained policy
+//! [--prediction last-plan|current-plan|response] [--json]`: the paper's Table I for one track and opponent kind; `rl` runs the trained policy
 //! of `--policy` (default: the shipped one); `--scales` changes the planner's cost scalings
 //! for every car (calibration runs), `--prediction` how planning cars predict the others. With `--shard K/N [--out FILE.json]` it runs every N-th scenario from the
 //! K-th and writes a part file for `overtake merge`.

@@ -58,7 +58,7 @@ commands:
                                                 run one scenario; print its metrics, link and digest
   campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd[,rl] [--policy FILE]
       [--scenarios N] [--seed N] [--threads N] [--scales K=V,...] [--shard K/N [--out PART.json]]
-      [--prediction last-plan|current-plan] [--json]
+      [--prediction last-plan|current-plan|response] [--json]
                                                 the paper's Table I for one track and opponent kind
   reproduce --tracks DIR [--quick] [--out FILE.md] [--shard K/N] [--threads N] [--policy FILE]
       [--scenarios N] [--distance M] [--wasm-timings FILE] [--json]
@@ -67,10 +67,10 @@ commands:
   train [--track FILE|ID,...] [--steps N] [--envs N] [--seed N] [--threads N] --out FILE.safetensors
       [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] [--init FILE]
       [--learning-rate X] [--closeness-penalty X] [--braking-starts F] [--log FILE.jsonl]
-      [--prediction last-plan|current-plan] [--json]
+      [--prediction last-plan|current-plan|response] [--json]
                                                 train the RL behaviour selector with PPO
   select --policies FILE[,FILE...] [--scenarios N] [--seed N] [--threads N]
-      [--max-time-ratio R] [--prediction last-plan|current-plan] [--json]
+      [--max-time-ratio R] [--prediction last-plan|current-plan|response] [--json]
                                                 rank policies on our own tracks, name the best
   raceline --track FILE [--vehicle FILE] --out FILE.json
                                                 optimise the raceline, write a track file caching it

@@ -1,5 +1,5 @@
 //! `overtake select --policies FILE[,FILE…] [--scenarios N] [--seed N] [--threads N]
-//! [--max-time-ratio R] [--prediction last-plan|current-plan] [--json]`: runs each policy's RL campaigns on the validation sets of our
+//! [--max-time-ratio R] [--prediction last-plan|current-plan|response] [--json]`: runs each policy's RL campaigns on the validation sets of our
 //! own training tracks (`rl::validation::VALIDATION_SETS`) and names the one with the fewest
 //! collisions, so a policy can be chosen among snapshots and seeds with the real circuits left
 //! unseen. With `--max-time-ratio`, NR runs the same sets as a baseline and only policies whose

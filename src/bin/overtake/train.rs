@@ -1,7 +1,7 @@
 //! `overtake train --track FILE|ID[,…] [--steps N] [--envs N] [--seed N] [--threads N]
 //! [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] [--init FILE]
 //! [--learning-rate X] [--closeness-penalty X] [--braking-starts F] --out FILE.safetensors
-//! [--log FILE.jsonl] [--prediction last-plan|current-plan] [--json]`: trains the RL behaviour selector with PPO on the given tracks
+//! [--log FILE.jsonl] [--prediction last-plan|current-plan|response] [--json]`: trains the RL behaviour selector with PPO on the given tracks
 //! (default: the project's own training tracks) and writes the checkpoint, and with
 //! `--save-every` a snapshot `FILE-<env steps>.safetensors` each time another N env steps are done. `--init` fine-tunes a checkpoint instead of starting
 //! from fresh weights. `--braking-starts F` starts that share of the episodes 80–300 m before a
