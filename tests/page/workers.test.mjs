@@ -14,13 +14,21 @@ const hooks = (page, name, arg) => page.evaluate(([n, a]) => window.overtake[n](
 const raceStep = async (page) => (await hooks(page, 'state')).step;
 
 /** Pixels of the training-curve canvas that are drawn (any alpha). */
+// The curves canvas: how many pixels are drawn, and where (a position-weighted checksum), so a
+// redraw with more updates shows even when the autoscaled lines cover fewer pixels than before.
 const curvePixels = (page) =>
   page.evaluate(() => {
     const canvas = document.getElementById('train-curves');
     const data = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height).data;
     let count = 0;
-    for (let i = 3; i < data.length; i += 4) if (data[i] > 0) count += 1;
-    return count;
+    let checksum = 0;
+    for (let i = 3; i < data.length; i += 4) {
+      if (data[i] > 0) {
+        count += 1;
+        checksum = (checksum * 31 + i * data[i]) % 1000000007;
+      }
+    }
+    return { count, checksum };
   });
 
 /** Polls `fn()` until it returns a truthy value (or fails after `timeout` ms). */
@@ -66,7 +74,8 @@ test('training runs in a worker while the race animates; its policy can be used;
   assert.equal(state.state, 'done');
   assert.equal(await page.$eval('#train-progress', (p) => [p.value, p.max].join('/')), '1024/1024');
   const pixelsDone = await curvePixels(page);
-  assert.ok(pixelsDone > pixelsPaused, `the curves grow: ${pixelsPaused} -> ${pixelsDone} pixels`);
+  assert.ok(pixelsPaused.count > 0 && pixelsDone.count > 0, 'the curves are drawn');
+  assert.notEqual(pixelsDone.checksum, pixelsPaused.checksum, 'the curves were redrawn with the last two updates');
   assert.ok((await raceStep(page)) > stepWhilePaused, 'the race went on animating');
   console.log(`train: setup ${state.setup_ms.toFixed(0)} ms, ${state.mean_update_ms.toFixed(0)} ms per update (256 env steps)`);
 
