@@ -227,17 +227,23 @@ fn ego_plan(setup: &Setup, ego: &Car, predictions: &[Prediction]) -> planner::Pl
     planner::plan_detailed(&request, Detail::Choice)
 }
 
-#[wasm_bindgen_test(unsupported = test)]
-fn with_current_plan_the_ego_answers_the_plans_the_opponents_made_this_step() {
-    let setup = Arc::new((*oval()).clone().with_prediction(PredictionKind::CurrentPlan));
-    let times = setup.config.times();
+/// AG 30 m behind a reactive car on `setup`'s track, for 1500 m with no respawn: the two
+/// prediction tests' race.
+fn ag_behind_reactive(setup: &Arc<Setup>) -> World {
     let mut scenario = scenario(
         Mode::Ag,
         OpponentStart { kind: OpponentKind::Reactive, gap_m: 30.0, n_m: 0.0, v_mps: None },
     );
     scenario.respawn = false;
     scenario.distance_m = Some(1500.0);
-    let mut world = World::new(Arc::clone(&setup), &scenario).unwrap();
+    World::new(Arc::clone(setup), &scenario).unwrap()
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn with_current_plan_the_ego_answers_the_plans_the_opponents_made_this_step() {
+    let setup = Arc::new((*oval()).clone().with_prediction(PredictionKind::CurrentPlan));
+    let times = setup.config.times();
+    let mut world = ag_behind_reactive(&setup);
     let (mut steps, mut stale_differs) = (0, 0);
     while world.end.is_none() {
         let (ego, opponent) = (&world.cars[0], &world.cars[1]);
@@ -269,13 +275,7 @@ fn with_response_the_ego_also_answers_how_the_opponent_would_answer_its_plan() {
     let times = setup.config.times();
     let later: Vec<f64> = times.iter().map(|t| t + PLANNING_STEP_S).collect();
     let line = setup.ego_reference.line();
-    let mut scenario = scenario(
-        Mode::Ag,
-        OpponentStart { kind: OpponentKind::Reactive, gap_m: 30.0, n_m: 0.0, v_mps: None },
-    );
-    scenario.respawn = false;
-    scenario.distance_m = Some(1500.0);
-    let mut world = World::new(Arc::clone(&setup), &scenario).unwrap();
+    let mut world = ag_behind_reactive(&setup);
     let (mut steps, mut answered, mut answer_mattered) = (0, 0, 0);
     while world.end.is_none() {
         let (ego, opponent) = (&world.cars[0], &world.cars[1]);
@@ -285,6 +285,7 @@ fn with_response_the_ego_also_answers_how_the_opponent_would_answer_its_plan() {
         let made = ego.plan.as_ref().map(|p| (p.chosen, p.candidates.total[p.chosen].to_bits())).unwrap();
         let expected = if overtake::sim::zone::in_zone(line.delta_s(opponent.state.s, ego.state.s)) {
             let ego_later: Vec<_> = later.iter().map(|&t| first.state_at(t)).collect();
+            // Worked out the long way (a whole copy, advanced), so the world's short way is tested.
             let mut next = opponent.clone();
             next.advance(PLANNING_STEP_S);
             next.replan(

@@ -200,6 +200,16 @@ impl Car {
         self.plan = Some(planner::plan_reusing(&request, detail, spent));
     }
 
+    /// A copy of it `dt` s along its plan, yet to plan that step: what [`Car::advance`] leaves,
+    /// without copying the plan's candidate buffers (about 0.6 MB at 1200 candidates).
+    pub fn a_step_on(&self, dt: f64) -> Car {
+        let (state, continuation) = match &self.plan {
+            Some(plan) => (plan.state_at(dt), Some(plan.continuation(dt))),
+            None => (self.state, self.continuation),
+        };
+        Car { state, plan: None, continuation, ..*self }
+    }
+
     /// Moves `dt` s along its plan.
     pub fn advance(&mut self, dt: f64) {
         if let Some(plan) = &self.plan {

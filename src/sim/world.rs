@@ -562,8 +562,7 @@ impl World {
                     Prediction::from_states(&other.states_at(&later), other.length_m, other.width_m)
                 })
                 .collect();
-            let mut next = car.clone();
-            next.advance(PLANNING_STEP_S);
+            let mut next = car.a_step_on(PLANNING_STEP_S);
             next.replan(&self.setup, &others, Detail::Choice);
             let Some(answer) = next.plan.as_ref() else { continue };
             let states: Vec<FrenetState> = times

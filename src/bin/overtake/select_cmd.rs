@@ -9,6 +9,7 @@
 use std::sync::Arc;
 use std::time::Instant;
 
+use overtake::planner::PlannerConfig;
 use overtake::rl::validation::{self, VALIDATION_SETS};
 use overtake::sim::campaign::{self, CampaignSpec, Row};
 use overtake::sim::{Mode, Setup, WeightSelector};
@@ -62,7 +63,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             Some(j) => Arc::clone(&setups[j]),
             None => {
                 let (id, track) = inputs::track_by_path_or_id(set.track, "select")?;
-                inputs::setup_with(&id, track, Default::default(), prediction, "select")?
+                inputs::setup_with(&id, track, PlannerConfig::default(), prediction, "select")?
             }
         };
         setups.push(setup);
