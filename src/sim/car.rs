@@ -54,6 +54,15 @@ impl PredictionKind {
         }
     }
 
+    /// How it predicts each car: `Response` predicts every car as `CurrentPlan` does (its
+    /// answers are planned by the world on top); every other kind is itself.
+    pub(crate) fn per_car(self) -> PredictionKind {
+        match self {
+            PredictionKind::Response => PredictionKind::CurrentPlan,
+            kind => kind,
+        }
+    }
+
     /// The kind called `name`, or an error naming it and the known names.
     pub fn from_name(name: &str) -> Result<PredictionKind, String> {
         PredictionKind::ALL.into_iter().find(|k| k.name() == name).ok_or_else(|| {
@@ -155,14 +164,14 @@ impl Car {
 
     /// How another car, planning on `reference`, predicts it over `times` (s from now).
     pub fn prediction(&self, times: &[f64], kind: PredictionKind, reference: &ReferenceLine) -> Prediction {
-        match (kind, &self.continuation) {
+        match (kind.per_car(), &self.continuation) {
             (PredictionKind::SpeedProfile, _) => {
                 Prediction::along_profile(&self.state, times, reference, self.length_m, self.width_m)
             }
-            (PredictionKind::CurrentPlan | PredictionKind::Response, _) if self.plan.is_some() => {
+            (PredictionKind::CurrentPlan, _) if self.plan.is_some() => {
                 Prediction::from_states(&self.states_at(times), self.length_m, self.width_m)
             }
-            (PredictionKind::LastPlan | PredictionKind::CurrentPlan | PredictionKind::Response, Some(c)) => {
+            (PredictionKind::LastPlan | PredictionKind::CurrentPlan, Some(c)) => {
                 let states: Vec<FrenetState> =
                     times.iter().map(|&t| FrenetState::along(&c.lon, &c.lat, t)).collect();
                 Prediction::from_states(&states, self.length_m, self.width_m)
@@ -203,18 +212,20 @@ impl Car {
     /// A copy of it `dt` s along its plan, yet to plan that step: what [`Car::advance`] leaves,
     /// without copying the plan's candidate buffers (about 0.6 MB at 1200 candidates).
     pub fn a_step_on(&self, dt: f64) -> Car {
-        let (state, continuation) = match &self.plan {
-            Some(plan) => (plan.state_at(dt), Some(plan.continuation(dt))),
-            None => (self.state, self.continuation),
-        };
+        let (state, continuation) = self.after(dt);
         Car { state, plan: None, continuation, ..*self }
     }
 
     /// Moves `dt` s along its plan.
     pub fn advance(&mut self, dt: f64) {
-        if let Some(plan) = &self.plan {
-            self.continuation = Some(plan.continuation(dt));
-            self.state = plan.state_at(dt);
+        (self.state, self.continuation) = self.after(dt);
+    }
+
+    /// Its state and continuation `dt` s along its plan (as they are, without a plan).
+    fn after(&self, dt: f64) -> (FrenetState, Option<Continuation>) {
+        match &self.plan {
+            Some(plan) => (plan.state_at(dt), Some(plan.continuation(dt))),
+            None => (self.state, self.continuation),
         }
     }
 }

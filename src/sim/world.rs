@@ -491,8 +491,8 @@ impl World {
         // Only the ego leaves room for a car ahead braking harder than predicted.
         let slack = if index == 0 { self.setup.config.costs.ego_braking_slack_mps2 } else { 0.0 };
         // Opponents plan before the ego, so only the ego can see plans made at this step.
-        let kind = match self.setup.prediction {
-            PredictionKind::CurrentPlan | PredictionKind::Response if index != 0 => PredictionKind::LastPlan,
+        let kind = match self.setup.prediction.per_car() {
+            PredictionKind::CurrentPlan if index != 0 => PredictionKind::LastPlan,
             kind => kind,
         };
         self.cars

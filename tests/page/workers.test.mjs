@@ -13,9 +13,11 @@ const env = useServerAndBrowser();
 const hooks = (page, name, arg) => page.evaluate(([n, a]) => window.overtake[n](a), [name, arg]);
 const raceStep = async (page) => (await hooks(page, 'state')).step;
 
-/** Pixels of the training-curve canvas that are drawn (any alpha). */
-// The curves canvas: how many pixels are drawn, and where (a position-weighted checksum), so a
-// redraw with more updates shows even when the autoscaled lines cover fewer pixels than before.
+/**
+ * The training-curve canvas: how many pixels are drawn (any alpha), and where (a
+ * position-weighted checksum), so a redraw with more updates shows even when the autoscaled
+ * lines cover fewer pixels than before.
+ */
 const curvePixels = (page) =>
   page.evaluate(() => {
     const canvas = document.getElementById('train-curves');
