@@ -211,6 +211,7 @@ const CASES: &[Case] = &[
         &["--closeness-penalty", "NaN"],
     ),
     case(&["train", "--out", "{tmp}/p.safetensors", "--braking-starts", "1.5"], &["--braking-starts", "1.5"]),
+    case(&["train", "--out", "{tmp}/p.safetensors", "--obs-version", "3"], &["--obs-version", "3"]),
     case(
         &["train", "--out", "{tmp}/p.safetensors", "--braking-starts", "most"],
         &["--braking-starts", "most"],

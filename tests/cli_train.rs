@@ -87,6 +87,7 @@ fn init_fine_tunes_a_checkpoint_and_names_it_in_the_summary() {
     assert_eq!(summary["closeness_penalty"], 0.3);
     assert_eq!(summary["braking_starts"], 0.0);
     assert_eq!(summary["learning_rate"], 3e-4);
+    assert_eq!(summary["obs_version"], 1);
     let tuned = dir.join("tuned.safetensors");
     let base_arg = base.display().to_string();
     let summary = train(
@@ -128,5 +129,8 @@ fn init_fine_tunes_a_checkpoint_and_names_it_in_the_summary() {
     };
     let (moved, apart) = (distance(&before, &after), distance(&before, &params(&load(&other))));
     assert!(moved < 0.25 * apart, "fine-tune moved {moved}, another seed is {apart} away");
+    let v2 = dir.join("v2.safetensors");
+    assert_eq!(train(&v2, &["--obs-version", "2"])["obs_version"], 2);
+    assert_eq!(load(&v2).policy.spec(), overtake::rl::observation::RACE_SPEC_V2);
     std::fs::remove_dir_all(&dir).unwrap();
 }

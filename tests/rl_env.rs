@@ -5,7 +5,9 @@
 use std::sync::Arc;
 
 use overtake::planner::{PlannerConfig, WeightSet};
-use overtake::rl::observation::{DETECTION_RANGE_M, RACE_SPEC, observe};
+use overtake::rl::observation::{
+    DETECTION_RANGE_M, RACE_SPEC, RACE_SPEC_V2, RACE_SPECS, observe, observe_as,
+};
 use overtake::rl::race_env::{RaceEnv, RaceEnvConfig};
 use overtake::rl::reward::{Outcome, RewardConfig, Snapshot, reward};
 use overtake::rl::{Env, ObsSpec};
@@ -46,11 +48,18 @@ fn every_observation_of_random_states_lies_in_minus_one_to_one() {
             for _ in 0..(rng.next_u64() % 4) {
                 world.step();
             }
-            let obs = observe(&world);
-            assert_eq!(obs.len(), RACE_SPEC.len());
-            for (i, x) in obs.iter().enumerate() {
-                assert!(x.is_finite() && (-1.0..=1.0).contains(x), "{id} feature {i} = {x}");
+            for spec in RACE_SPECS {
+                let obs = observe_as(&world, &spec);
+                assert_eq!(obs.len(), spec.len());
+                for (i, x) in obs.iter().enumerate() {
+                    assert!(
+                        x.is_finite() && (-1.0..=1.0).contains(x),
+                        "{id} v{} feature {i} = {x}",
+                        spec.version
+                    );
+                }
             }
+            let obs = observe(&world);
             let present = obs[RACE_SPEC.ego + 3];
             let near = world.cars.len() > 1
                 && world
@@ -91,6 +100,44 @@ fn the_observation_reads_the_opponent_ahead_and_the_track_ahead() {
     for (c, h) in curvature.iter().zip(turn) {
         assert!((c * 0.05 * 10.0 - h * 0.2).abs() < 0.01, "κ {c} vs turn {h}");
     }
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn version_2_is_version_1_with_the_opponents_lateral_speed_and_acceleration() {
+    let setup = setup("oval");
+    let ego = EgoStart { s_m: 0.0, n_m: 0.0, v_mps: Some(40.0) };
+    // Started 2 m off its line, the opponent steers back: its ṅ is not 0 a few steps on.
+    let mut world =
+        World::new(Arc::clone(&setup), &scenario("oval", Mode::Nr, ego, vec![opponent(40.0, 2.0)])).unwrap();
+    for _ in 0..3 {
+        world.step();
+    }
+    let (v1, v2) = (observe(&world), observe_as(&world, &RACE_SPEC_V2));
+    assert_eq!((v1.len(), v2.len()), (RACE_SPEC.len(), RACE_SPEC.len() + 2));
+    let o = RACE_SPEC.ego + RACE_SPEC.opponent;
+    let mut without = v2.clone();
+    without.drain(o..o + 2);
+    assert_eq!(without, v1, "every other value is version 1's");
+    let car = &world.cars[1].state;
+    assert!(car.n_dot.abs() > 0.05, "the opponent moves sideways: ṅ {}", car.n_dot);
+    assert_eq!(v2[o], (car.n_dot / 5.0).clamp(-1.0, 1.0) as f32, "ṅ at 5 m/s");
+    assert_eq!(v2[o + 1], (car.s_ddot / 25.0).clamp(-1.0, 1.0) as f32, "s̈ at 25 m/s²");
+    // Without an opponent in range both read 0.
+    let alone = World::new(Arc::clone(&setup), &scenario("oval", Mode::Nr, ego, Vec::new())).unwrap();
+    assert_eq!(observe_as(&alone, &RACE_SPEC_V2)[o..o + 2], [0.0, 0.0]);
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn an_environment_observes_in_the_layout_of_its_version() {
+    let config = RaceEnvConfig { obs_version: 2, ..RaceEnvConfig::default() };
+    let mut env = RaceEnv::new(vec![setup("oval")], config).unwrap();
+    assert_eq!(env.spec(), RACE_SPEC_V2);
+    let first = env.reset(4);
+    assert_eq!(first, observe_as(env.world().unwrap(), &RACE_SPEC_V2));
+    assert_eq!(env.step(0).obs.len(), RACE_SPEC_V2.len());
+    let config = RaceEnvConfig { obs_version: 9, ..RaceEnvConfig::default() };
+    let err = RaceEnv::new(vec![setup("oval")], config).err().unwrap();
+    assert_eq!(err, "obs_version is 9, expected one of 1, 2");
 }
 
 fn reward_world(gap_m: f64, n_ego: f64) -> World {

@@ -5,9 +5,9 @@
 use std::sync::Arc;
 
 use overtake::planner::PlannerConfig;
-use overtake::rl::observation::{RACE_SPEC, observe};
+use overtake::rl::observation::{RACE_SPEC, RACE_SPEC_V2, observe, observe_as};
 use overtake::rl::race_env::paper_library;
-use overtake::rl::training::{self, RaceTraining};
+use overtake::rl::training::{self, RaceSession, RaceTraining};
 use overtake::rl::{Checkpoint, ObsSpec, Policy, PolicyConfig, PolicySelector};
 use overtake::sim::{EgoStart, Mode, OpponentKind, OpponentStart, Scenario, Setup, WeightSelector, World};
 use overtake::track::shipped;
@@ -75,6 +75,44 @@ fn a_checkpoint_that_does_not_fit_is_refused_by_name() {
     assert!(err.to_string().contains("action_library is not a list"), "{err}");
     let err = PolicySelector::from_bytes(b"\x08\0\0\0\0\0\0\0{}garbage", "p").unwrap_err();
     assert!(err.to_string().contains("corrupt"), "{err}");
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_version_2_checkpoint_reads_version_2_observations_and_an_unknown_version_is_refused() {
+    let bytes = checkpoint_bytes(RACE_SPEC_V2, &library_json(), 5);
+    let selector = Arc::new(PolicySelector::from_bytes(&bytes, "v2").unwrap());
+    let mut world = World::with_selector(setup("oval"), &rl_scenario(), selector.clone()).unwrap();
+    for _ in 0..4 {
+        world.step();
+    }
+    let policy = Checkpoint::from_bytes_unchecked(&bytes).unwrap().policy;
+    assert_eq!(selector.probabilities(&world), policy.probabilities(&observe_as(&world, &RACE_SPEC_V2)));
+    let v3 = ObsSpec { version: 3, ..RACE_SPEC_V2 };
+    let err = PolicySelector::from_bytes(&checkpoint_bytes(v3, &library_json(), 1), "p").unwrap_err();
+    assert!(
+        err.to_string().contains("obs_spec.version is 3 in the checkpoint, expected one of [1, 2]"),
+        "{err}"
+    );
+    // Version 2 with version 1's opponent block is not a layout this build observes.
+    let short = ObsSpec { opponent: 4, ..RACE_SPEC_V2 };
+    let err = PolicySelector::from_bytes(&checkpoint_bytes(short, &library_json(), 1), "p").unwrap_err();
+    assert!(err.to_string().contains("obs_spec.opponent is 4 in the checkpoint, expected 6"), "{err}");
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_training_session_builds_the_policy_of_its_observation_version() {
+    let setups = [setup("oval")];
+    let mut training = RaceTraining::new(3, 256);
+    training.env.obs_version = 2;
+    let session = RaceSession::new(&setups, &training).unwrap();
+    assert_eq!(session.into_checkpoint().policy.spec(), RACE_SPEC_V2);
+    // A version 1 checkpoint cannot start a version 2 run, nor can an unknown version start one.
+    let v1 = Checkpoint::from_bytes_unchecked(&checkpoint_bytes(RACE_SPEC, &library_json(), 1)).unwrap();
+    let err = RaceSession::starting_from(&setups, &training, v1).err().unwrap();
+    assert!(err.to_string().contains("obs_spec.version is 1 in the checkpoint, expected 2"), "{err}");
+    training.env.obs_version = 7;
+    let err = RaceSession::new(&setups, &training).err().unwrap();
+    assert!(err.to_string().contains("obs_version 7"), "{err}");
 }
 
 #[wasm_bindgen_test(unsupported = test)]

@@ -1,6 +1,8 @@
 //! The agent's observation of a race (the paper's Table I), every value scaled into [-1, 1].
 //!
-//! Layout (version [`OBS_VERSION`]), `[ego 7 | opponent 4 | track 6 × 32]`:
+//! Two layouts: version 1 ([`RACE_SPEC`], the default, which the shipped policy reads) is
+//! `[ego 7 | opponent 4 | track 6 × 32]`; version 2 ([`RACE_SPEC_V2`]) appends two opponent
+//! features, `[ego 7 | opponent 6 | track 6 × 32]`, every other value the same:
 //!
 //! | part | feature | scale (value / scale, then clamped to ±1) |
 //! |---|---|---|
@@ -14,7 +16,9 @@
 //! | opponent | s_rel = s_opp − s_ego (wrapped) | 100 m (the detection range) |
 //! | opponent | n_rel = n_opp − n_ego | 20 m |
 //! | opponent | v_rel = v_opp − v_ego | 30 m/s |
-//! | opponent | presence | +1 present, −1 none (then the other three are 0) |
+//! | opponent | presence | +1 present, −1 none (then the other opponent values are 0) |
+//! | opponent (v2) | ṅ_opp: its lateral speed across the reference line | 5 m/s |
+//! | opponent (v2) | s̈_opp: its longitudinal acceleration | 25 m/s² |
 //! | track | left width from the reference line | 20 m |
 //! | track | right width | 20 m |
 //! | track | curvature | 0.05 1/m |
@@ -26,16 +30,23 @@
 //! [`TRACK_SPACING_M`] from the ego's s (320 m ahead, about 4 s at top speed). Heading is taken
 //! relative to the line rather than absolute, because an absolute heading means nothing on
 //! another track.
+//!
+//! Version 2's two features are there so the agent can tell whether the car ahead answers it:
+//! a car that ignores the ego holds its raceline (ṅ near 0) and its speed profile whatever the
+//! ego does, while a reactive one swerves or brakes as soon as the ego's plan threatens it.
+//! Both are what a perception stack measures of a car ahead, not the opponent's plan or kind.
 
 use super::ObsSpec;
 use crate::sim::World;
 
-/// Version of this layout and its scales.
+/// Version of the default layout ([`RACE_SPEC`]) and its scales.
 pub const OBS_VERSION: u32 = 1;
 /// Ego features.
 pub const EGO_FEATURES: usize = 7;
-/// Opponent features.
+/// Opponent features of the default layout (version 1).
 pub const OPPONENT_FEATURES: usize = 4;
+/// Opponent features of version 2: version 1's and the opponent's ṅ and s̈.
+pub const OPPONENT_FEATURES_V2: usize = 6;
 /// Track channels.
 pub const TRACK_CHANNELS: usize = 6;
 /// Track points per channel.
@@ -45,7 +56,7 @@ pub const TRACK_SPACING_M: f64 = 10.0;
 /// The closest opponent within this |Δs| is observed, m.
 pub const DETECTION_RANGE_M: f64 = 100.0;
 
-/// The racing observation's spec.
+/// The default racing observation's spec (version 1).
 pub const RACE_SPEC: ObsSpec = ObsSpec {
     version: OBS_VERSION,
     ego: EGO_FEATURES,
@@ -53,6 +64,17 @@ pub const RACE_SPEC: ObsSpec = ObsSpec {
     track_channels: TRACK_CHANNELS,
     track_points: TRACK_POINTS,
 };
+
+/// Version 2's spec: [`RACE_SPEC`] with the opponent's ṅ and s̈ appended to its block.
+pub const RACE_SPEC_V2: ObsSpec = ObsSpec { version: 2, opponent: OPPONENT_FEATURES_V2, ..RACE_SPEC };
+
+/// Every racing layout this build can observe, oldest first.
+pub const RACE_SPECS: [ObsSpec; 2] = [RACE_SPEC, RACE_SPEC_V2];
+
+/// The racing layout of `version`, if this build has it.
+pub fn race_spec(version: u32) -> Option<ObsSpec> {
+    RACE_SPECS.into_iter().find(|s| s.version == version)
+}
 
 const N_SCALE_M: f64 = 10.0;
 const HEADING_SCALE_RAD: f64 = 0.5;
@@ -62,6 +84,7 @@ const ACCEL_SCALE: f64 = 25.0;
 const S_REL_SCALE_M: f64 = DETECTION_RANGE_M;
 const N_REL_SCALE_M: f64 = 20.0;
 const V_REL_SCALE_MPS: f64 = 30.0;
+const N_DOT_SCALE_MPS: f64 = 5.0;
 const WIDTH_SCALE_M: f64 = 20.0;
 const ANGLE_SCALE_RAD: f64 = 0.3;
 
@@ -88,7 +111,13 @@ pub fn closest_opponent(world: &World) -> Option<(usize, f64)> {
 
 /// The observation of `world` as the ego sees it now ([`RACE_SPEC`] layout).
 pub fn observe(world: &World) -> Vec<f32> {
-    let mut obs = Vec::with_capacity(RACE_SPEC.len());
+    observe_as(world, &RACE_SPEC)
+}
+
+/// The observation of `world` in the layout `spec`, one of [`RACE_SPECS`].
+pub fn observe_as(world: &World, spec: &ObsSpec) -> Vec<f32> {
+    let with_motion = spec.version >= RACE_SPEC_V2.version;
+    let mut obs = Vec::with_capacity(spec.len());
     let setup = world.setup();
     let reference = &setup.ego_reference;
     let vehicle = &setup.ego_vehicle;
@@ -117,8 +146,16 @@ pub fn observe(world: &World) -> Vec<f32> {
                 scaled(o.s_dot - ego.s_dot, V_REL_SCALE_MPS),
                 1.0,
             ]);
+            if with_motion {
+                obs.extend([scaled(o.n_dot, N_DOT_SCALE_MPS), scaled(o.s_ddot, ACCEL_SCALE)]);
+            }
         }
-        None => obs.extend([0.0, 0.0, 0.0, -1.0]),
+        None => {
+            obs.extend([0.0, 0.0, 0.0, -1.0]);
+            if with_motion {
+                obs.extend([0.0, 0.0]);
+            }
+        }
     }
     let points: Vec<(f64, f64)> = (0..=TRACK_POINTS)
         .map(|k| {

@@ -12,7 +12,7 @@
 use std::sync::Arc;
 
 use super::braking::braking_zones;
-use super::observation::{RACE_SPEC, observe};
+use super::observation::{OBS_VERSION, RACE_SPECS, observe_as, race_spec};
 use super::reward::{Outcome, RewardConfig, RewardTerms, Snapshot, reward, snapshot};
 use super::{Env, ObsSpec, StepInfo, Transition};
 use crate::planner::WeightSet;
@@ -53,6 +53,8 @@ pub struct RaceEnvConfig {
     /// ([`super::braking::braking_zones`], a drop of at least [`BRAKING_DROP_MPS`]) instead of
     /// anywhere on the lap, so the opponent ahead brakes for a corner early in the episode.
     pub braking_starts: f64,
+    /// The observation layout's version (one of [`RACE_SPECS`]; default [`OBS_VERSION`]).
+    pub obs_version: u32,
 }
 
 /// The raceline speed drop (m/s) that makes a braking zone for [`RaceEnvConfig::braking_starts`].
@@ -68,6 +70,7 @@ impl Default for RaceEnvConfig {
             max_steps: 150,
             respawn: false,
             braking_starts: 0.0,
+            obs_version: OBS_VERSION,
         }
     }
 }
@@ -78,6 +81,8 @@ pub struct RaceEnv {
     /// Each setup's braking zones (empty unless braking starts are on), m.
     zones: Vec<Vec<f64>>,
     config: RaceEnvConfig,
+    /// The layout of `config.obs_version`.
+    spec: ObsSpec,
     world: Option<World>,
     before: Snapshot,
     opponent: Option<u32>,
@@ -102,6 +107,10 @@ impl RaceEnv {
         if !(0.0..=1.0).contains(&config.braking_starts) {
             return Err(format!("braking_starts is {}, expected a share in 0–1", config.braking_starts));
         }
+        let spec = race_spec(config.obs_version).ok_or_else(|| {
+            let known: Vec<String> = RACE_SPECS.iter().map(|s| s.version.to_string()).collect();
+            format!("obs_version is {}, expected one of {}", config.obs_version, known.join(", "))
+        })?;
         let zones = setups
             .iter()
             .map(|setup| match config.braking_starts > 0.0 {
@@ -113,6 +122,7 @@ impl RaceEnv {
             setups,
             zones,
             config,
+            spec,
             world: None,
             before: Snapshot { progress_m: 0.0, opponent: None },
             opponent: None,
@@ -149,7 +159,7 @@ impl RaceEnv {
         self.steps = 0;
         self.passed = false;
         self.overtakes = 0;
-        let obs = observe(&world);
+        let obs = observe_as(&world, &self.spec);
         self.world = Some(world);
         obs
     }
@@ -201,7 +211,7 @@ impl RaceEnv {
 
 impl Env for RaceEnv {
     fn spec(&self) -> ObsSpec {
-        RACE_SPEC
+        self.spec
     }
 
     fn actions(&self) -> usize {
@@ -243,7 +253,7 @@ impl Env for RaceEnv {
         let terminated = outcome == Outcome::Failure;
         let truncated = !terminated && (self.steps >= self.config.max_steps || world.end.is_some());
         let transition = Transition {
-            obs: observe(&world),
+            obs: observe_as(&world, &self.spec),
             reward: terms.total() as f32,
             terminated,
             truncated,

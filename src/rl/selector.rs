@@ -1,8 +1,9 @@
 //! A trained policy as the World's weight selector (mode `rl`): every step it observes the
 //! world, scores the library's weight sets and picks the most probable one.
 
+use super::ObsSpec;
 use super::checkpoint::Checkpoint;
-use super::observation::{RACE_SPEC, observe};
+use super::observation::{RACE_SPECS, observe_as, race_spec};
 use super::race_env::Action;
 use super::{Policy, RlError};
 use crate::planner::WeightSet;
@@ -11,6 +12,8 @@ use crate::sim::{WeightSelector, World};
 /// The greedy policy over its action library.
 pub struct PolicySelector {
     policy: Policy,
+    /// The layout the policy reads (its checkpoint's).
+    spec: ObsSpec,
     library: Vec<Action>,
     name: String,
 }
@@ -23,14 +26,20 @@ impl std::fmt::Debug for PolicySelector {
 
 impl PolicySelector {
     /// The selector of a checkpoint read from `bytes` (`name` labels it in errors and traces):
-    /// the observation spec must be this build's racing one, and the stored action library must
-    /// list one weight set per action.
+    /// the observation spec must be one of this build's racing layouts ([`RACE_SPECS`]), and the
+    /// stored action library must list one weight set per action.
     pub fn from_bytes(bytes: &[u8], name: &str) -> Result<PolicySelector, RlError> {
         // The action count comes from the checkpoint itself (the library is checked against
-        // it below); only the observation spec must be this build's.
+        // it below); only the observation spec must be one this build observes.
         let checkpoint = Checkpoint::from_bytes_unchecked(bytes)?;
         let actions = checkpoint.policy.actions();
-        checkpoint.check(&RACE_SPEC, actions)?;
+        let version = checkpoint.policy.spec().version;
+        let spec = race_spec(version).ok_or_else(|| RlError::Mismatch {
+            field: "obs_spec.version".to_owned(),
+            expected: format!("one of {:?}", RACE_SPECS.map(|s| s.version)),
+            found: version.to_string(),
+        })?;
+        checkpoint.check(&spec, actions)?;
         let library: Vec<Action> = serde_json::from_str(&checkpoint.action_library).map_err(|e| {
             RlError::Corrupt(format!("action_library is not a list of named weight sets: {e}"))
         })?;
@@ -45,7 +54,7 @@ impl PolicySelector {
             WeightSet::from_array(a.weights.as_array())
                 .map_err(|e| RlError::Corrupt(format!("action_library `{}`: {e}", a.name)))?;
         }
-        Ok(PolicySelector { policy: checkpoint.policy, library, name: name.to_owned() })
+        Ok(PolicySelector { policy: checkpoint.policy, spec, library, name: name.to_owned() })
     }
 
     /// The library the actions index.
@@ -55,13 +64,13 @@ impl PolicySelector {
 
     /// The action probabilities in `world` now (library order).
     pub fn probabilities(&self, world: &World) -> Vec<f32> {
-        self.policy.probabilities(&observe(world))
+        self.policy.probabilities(&observe_as(world, &self.spec))
     }
 }
 
 impl WeightSelector for PolicySelector {
     fn select(&self, world: &World) -> (usize, WeightSet) {
-        let index = self.policy.greedy(&observe(world)).min(self.library.len() - 1);
+        let index = self.policy.greedy(&observe_as(world, &self.spec)).min(self.library.len() - 1);
         (index, self.library[index].weights)
     }
 

@@ -3,8 +3,9 @@
 
 use std::sync::Arc;
 
+use super::ObsSpec;
 use super::checkpoint::Checkpoint;
-use super::observation::RACE_SPEC;
+use super::observation::race_spec;
 use super::race_env::{RaceEnv, RaceEnvConfig};
 use super::{Policy, PolicyConfig, PpoConfig, RlError, Trainer, UpdateLog};
 use crate::sim::Setup;
@@ -94,20 +95,21 @@ impl RaceSession {
     /// config (0 envs, steps or epochs) is an [`RlError::InvalidConfig`] naming it.
     pub fn new(setups: &[Arc<Setup>], training: &RaceTraining) -> Result<RaceSession, RlError> {
         let actions = training.env.library.len();
-        let policy = Policy::new(RACE_SPEC, actions, training.policy.clone(), training.ppo.seed)?;
+        let spec = training_spec(training)?;
+        let policy = Policy::new(spec, actions, training.policy.clone(), training.ppo.seed)?;
         RaceSession::with_policy(setups, training, policy, library_json(training)?)
     }
 
     /// As [`RaceSession::new`], but the policy starts from `init`'s weights and network sizes
     /// (a fine-tune; the optimiser starts afresh, and the new checkpoint counts only this run's
-    /// env steps). `init` must read [`RACE_SPEC`] observations and carry the same action library
-    /// as `training`, or the error names the field and both values.
+    /// env steps). `init` must read the observations of `training.env.obs_version` and carry the
+    /// same action library as `training`, or the error names the field and both values.
     pub fn starting_from(
         setups: &[Arc<Setup>],
         training: &RaceTraining,
         init: Checkpoint,
     ) -> Result<RaceSession, RlError> {
-        init.check(&RACE_SPEC, training.env.library.len())?;
+        init.check(&training_spec(training)?, training.env.library.len())?;
         let library = library_json(training)?;
         if init.action_library != library {
             return Err(RlError::Mismatch {
@@ -169,6 +171,13 @@ impl RaceSession {
             env_steps,
         }
     }
+}
+
+/// The observation layout `training` reads (its `env.obs_version`).
+fn training_spec(training: &RaceTraining) -> Result<ObsSpec, RlError> {
+    let version = training.env.obs_version;
+    race_spec(version)
+        .ok_or_else(|| RlError::InvalidConfig(format!("obs_version {version} is not a racing layout")))
 }
 
 /// `training`'s action library as the JSON a checkpoint carries.

@@ -67,7 +67,7 @@ commands:
   train [--track FILE|ID,...] [--steps N] [--envs N] [--seed N] [--threads N] --out FILE.safetensors
       [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] [--init FILE]
       [--learning-rate X] [--closeness-penalty X] [--braking-starts F] [--log FILE.jsonl]
-      [--prediction last-plan|current-plan|response] [--json]
+      [--prediction last-plan|current-plan|response] [--obs-version 1|2] [--json]
                                                 train the RL behaviour selector with PPO
   select --policies FILE[,FILE...] [--scenarios N] [--seed N] [--threads N]
       [--max-time-ratio R] [--prediction last-plan|current-plan|response] [--json]

@@ -1,12 +1,13 @@
 //! `overtake train --track FILE|ID[,…] [--steps N] [--envs N] [--seed N] [--threads N]
 //! [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] [--init FILE]
 //! [--learning-rate X] [--closeness-penalty X] [--braking-starts F] --out FILE.safetensors
-//! [--log FILE.jsonl] [--prediction last-plan|current-plan|response] [--json]`: trains the RL behaviour selector with PPO on the given tracks
+//! [--log FILE.jsonl] [--prediction last-plan|current-plan|response] [--obs-version 1|2] [--json]`: trains the RL behaviour selector with PPO on the given tracks
 //! (default: the project's own training tracks) and writes the checkpoint, and with
 //! `--save-every` a snapshot `FILE-<env steps>.safetensors` each time another N env steps are done. `--init` fine-tunes a checkpoint instead of starting
 //! from fresh weights. `--braking-starts F` starts that share of the episodes 80–300 m before a
 //! braking zone instead of anywhere on the lap. `--prediction` is how the cars of the training
-//! worlds predict the others.
+//! worlds predict the others. `--obs-version 2` trains on observations that add the opponent's
+//! lateral speed and acceleration (`rl::observation`); the default is version 1's layout.
 
 use std::io::Write;
 use std::path::Path;
@@ -36,6 +37,7 @@ const SPEC: Spec = Spec {
         "closeness-penalty",
         "braking-starts",
         "prediction",
+        "obs-version",
     ],
     flags: &["json", "respawn"],
 };
@@ -85,6 +87,14 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         "a number",
     )?;
     let prediction = inputs::prediction(parsed.value("prediction"), "train")?;
+    let versions = overtake::rl::observation::RACE_SPECS.map(|s| s.version);
+    let obs_version = parsed.parse_within(
+        "train",
+        "obs-version",
+        training.env.obs_version,
+        versions[0]..=versions[versions.len() - 1],
+        "a whole number",
+    )?;
     let init = parsed.value("init").map(read_init).transpose()?;
     let mut setups = Vec::new();
     let mut ids = Vec::new();
@@ -107,6 +117,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     training.env.reward.failure = failure;
     training.env.reward.closeness = closeness;
     training.env.braking_starts = braking_starts;
+    training.env.obs_version = obs_version;
     let started = Instant::now();
     let json = parsed.flag("json");
     let mut write_error = None;
@@ -164,6 +175,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "closeness_penalty": closeness,
             "braking_starts": braking_starts,
             "prediction": prediction.name(),
+            "obs_version": obs_version,
             "wall_s": wall_s,
             "snapshots": snapshots,
             "init": init_summary,
