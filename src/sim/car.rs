@@ -9,8 +9,7 @@ use crate::planner::{
 use crate::vehicle::Vehicle;
 
 /// How planning cars predict the others.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum PredictionKind {
     /// Constant speed along the current lateral offset.
     ConstantSpeed,
