@@ -31,10 +31,12 @@
 //! relative to the line rather than absolute, because an absolute heading means nothing on
 //! another track.
 //!
-//! Version 2's two features are there so the agent can tell whether the car ahead answers it:
-//! a car that ignores the ego holds its raceline (ṅ near 0) and its speed profile whatever the
-//! ego does, while a reactive one swerves or brakes as soon as the ego's plan threatens it.
-//! Both are what a perception stack measures of a car ahead, not the opponent's plan or kind.
+//! Version 2's two features are there so the agent can tell whether the car ahead answers it: a
+//! reactive car swerves or brakes once the ego's plan threatens it, a follower does what it would
+//! do alone. Both are what a perception stack measures of a car ahead, not the opponent's plan
+//! or kind. The signal is weak (README, session 24): within 30 m of the ego, |ṅ| > 0.3 m/s in
+//! 67 % of a reactive car's steps but also in 37 % of a follower's, which leaves its raceline by
+//! metres under hard braking by itself.
 
 use super::ObsSpec;
 use crate::sim::World;
