@@ -118,7 +118,6 @@ pub fn observe(world: &World) -> Vec<f32> {
 
 /// The observation of `world` in the layout `spec`, one of [`RACE_SPECS`].
 pub fn observe_as(world: &World, spec: &ObsSpec) -> Vec<f32> {
-    let with_motion = spec.version >= RACE_SPEC_V2.version;
     let mut obs = Vec::with_capacity(spec.len());
     let setup = world.setup();
     let reference = &setup.ego_reference;
@@ -139,26 +138,23 @@ pub fn observe_as(world: &World, spec: &ObsSpec) -> Vec<f32> {
         scaled(ego.s_ddot, ACCEL_SCALE),
         scaled(2.0 * utilisation - 1.0, 1.0),
     ]);
-    match closest_opponent(world) {
+    // Version 2's block is version 1's with two values after it, so each layout is a prefix
+    // of the widest block.
+    let opponent: [f32; OPPONENT_FEATURES_V2] = match closest_opponent(world) {
         Some((i, ds)) => {
             let o = &world.cars[i].state;
-            obs.extend([
+            [
                 scaled(ds, S_REL_SCALE_M),
                 scaled(o.n - ego.n, N_REL_SCALE_M),
                 scaled(o.s_dot - ego.s_dot, V_REL_SCALE_MPS),
                 1.0,
-            ]);
-            if with_motion {
-                obs.extend([scaled(o.n_dot, N_DOT_SCALE_MPS), scaled(o.s_ddot, ACCEL_SCALE)]);
-            }
+                scaled(o.n_dot, N_DOT_SCALE_MPS),
+                scaled(o.s_ddot, ACCEL_SCALE),
+            ]
         }
-        None => {
-            obs.extend([0.0, 0.0, 0.0, -1.0]);
-            if with_motion {
-                obs.extend([0.0, 0.0]);
-            }
-        }
-    }
+        None => [0.0, 0.0, 0.0, -1.0, 0.0, 0.0],
+    };
+    obs.extend(opponent.iter().take(spec.opponent));
     let points: Vec<(f64, f64)> = (0..=TRACK_POINTS)
         .map(|k| {
             let p = line.at(ego.s + TRACK_SPACING_M * k as f64);
