@@ -505,3 +505,93 @@ fn a_braking_slack_counts_closing_up_behind_a_car_as_overlap() {
     }
     assert!(added > 50, "{added} candidates gained overlap");
 }
+
+/// An opponent on the oval's straight 6 m ahead and 3.4 m to the left, crossing to the right at
+/// 3 m/s while the ego runs at 40 m/s beside it: its heading turns it 0.19 m farther across than
+/// its half width; with no margin, so the check is as tight as the footprints allow.
+fn crossing_opponent(reference: &ReferenceLine) -> (FrenetState, Vec<FrenetState>, PlannerConfig) {
+    let s = straight_s(reference) - 100.0;
+    let mut config = PlannerConfig::default();
+    config.costs.collision_margin_m = 0.0;
+    let ego = FrenetState { s, s_dot: 40.0, ..FrenetState::default() };
+    let path = |t: f64| FrenetState {
+        s: s + 6.0 + 38.0 * t,
+        s_dot: 38.0,
+        n: 3.4 - 3.0 * t,
+        n_dot: -3.0,
+        ..FrenetState::default()
+    };
+    let states = config.times().iter().map(|&t| path(t)).collect();
+    (ego, states, config)
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_collision_term_counts_every_point_where_the_footprints_overlap() {
+    use overtake::sim::collision::Footprint;
+    let (_, vehicle, reference) = oval();
+    let (ego, states, config) = crossing_opponent(&reference);
+    let (l, w) = (vehicle.length_m, vehicle.width_m);
+    let opponent = Prediction::from_states(&states, l, w);
+    let plan =
+        planner::plan(&reference, &vehicle, &config, &ego, std::slice::from_ref(&opponent), &WeightSet::AG);
+    let c = &plan.candidates;
+    let (mut touching, mut beyond_half_widths) = (0, 0);
+    for i in (0..c.count).filter(|&i| c.is_open(i)) {
+        let mut touch = false;
+        let mut only_turned = true;
+        for (k, &t) in config.times().iter().enumerate() {
+            let e = FrenetState::along(&c.lon[i], &c.lat[i], t);
+            let (fe, fo) = (Footprint::of(&reference, &e, l, w), Footprint::of(&reference, &states[k], l, w));
+            if fe.overlaps(&fo) {
+                touch = true;
+                // Whether the two as rectangles along the line would have been apart here.
+                only_turned &= (states[k].n - e.n).abs() >= w || (states[k].s - e.s).abs() >= l;
+            }
+        }
+        if touch {
+            touching += 1;
+            beyond_half_widths += usize::from(only_turned);
+            assert!(
+                c.terms[i].collision > 0.0,
+                "candidate {i} touches the opponent but its collision term is 0"
+            );
+        }
+    }
+    assert!(touching > 20, "{touching} candidates touch the opponent");
+    assert!(beyond_half_widths > 0, "no candidate touches only through the cars' headings");
+    // Taken as heading along the line, the opponent seems farther away than it is.
+    let mut along_the_line = opponent.clone();
+    along_the_line.sin_heading.clear();
+    let unturned = planner::plan(
+        &reference,
+        &vehicle,
+        &config,
+        &ego,
+        std::slice::from_ref(&along_the_line),
+        &WeightSet::AG,
+    );
+    let missed =
+        (0..c.count).filter(|&i| c.terms[i].collision > 0.0 && unturned.candidates.terms[i].collision == 0.0);
+    assert!(missed.count() > 0, "the opponent's heading adds no overlap");
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_prediction_turns_a_crossing_car_by_its_heading() {
+    let (_, vehicle, reference) = oval();
+    let (_, states, config) = crossing_opponent(&reference);
+    let (l, w) = (vehicle.length_m, vehicle.width_m);
+    let turned = Prediction::from_states(&states, l, w);
+    let sin = 3.0 / libm::hypot(38.0, 3.0);
+    let cos = 38.0 / libm::hypot(38.0, 3.0);
+    for k in 0..config.points {
+        assert!((turned.sin_heading[k] - sin).abs() < 1e-12);
+        assert!((turned.half_across_at(k) - (0.5 * w * cos + 0.5 * l * sin)).abs() < 1e-12);
+        assert!((turned.half_along_at(k) - (0.5 * l * cos + 0.5 * w * sin)).abs() < 1e-12);
+    }
+    // 0.19 m farther across than the half width, 0.07 m farther along than the half length.
+    assert!((turned.half_across_at(0) - 0.5 * w - 0.19).abs() < 0.005, "{}", turned.half_across_at(0));
+    assert!((turned.half_along_at(0) - 0.5 * l - 0.068).abs() < 0.005, "{}", turned.half_along_at(0));
+    // A constant-speed prediction heads along the line.
+    let straight = Prediction::constant_speed(&states[0], &config.times(), l, w);
+    assert_eq!((straight.half_across_at(3), straight.half_along_at(3)), (0.5 * w, 0.5 * l));
+}

@@ -178,6 +178,23 @@ fn the_paper_scenario_on_the_oval_has_its_golden_digest() {
     assert_eq!(world.digest(), OVAL_PAPER_DIGEST, "steps {}", world.step);
 }
 
+/// The digest of a close pass on the oval over 600 m: CD behind a reactive opponent 20 m ahead,
+/// which it overtakes once. The cars come within the collision term's reach, so unlike the
+/// paper's scenario (60 m ahead, never that near under NR) this pins the turned footprints of
+/// the term (session 25 changed it from 85e9d2c980874ea7), natively and in Node.
+const OVAL_CLOSE_PASS_DIGEST: &str = "3782aee8680e4992";
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_close_pass_on_the_oval_has_its_golden_digest() {
+    let mut scenario = Scenario::paper("oval", OpponentKind::Reactive, Mode::Cd);
+    scenario.opponents[0].gap_m = 20.0;
+    scenario.distance_m = Some(600.0);
+    let mut world = World::new(oval(), &scenario).unwrap();
+    world.run();
+    assert_eq!((world.end, world.metrics.overtake_times_s.len()), (Some(End::Distance), 1));
+    assert_eq!(world.digest(), OVAL_CLOSE_PASS_DIGEST, "steps {}", world.step);
+}
+
 /// The ego's braking slack changes the ego's drive alone. A reactive car 12 m behind the ego
 /// (a lap less 12 m ahead) has the ego ahead of it all run: with the slack the run is the same
 /// to the bit. A car 60 m ahead (the paper's start) changes the run. (Under the ego's

@@ -32,14 +32,28 @@ const LOG_UNDERFLOW: F = -80.0;
 struct Opponent {
     /// ln of the part of the Gaussian shared by every candidate: −k_s·Δs² − k_f·(t/T)².
     log_gaussian: F,
-    /// Whether the footprints overlap longitudinally (|Δs| below the summed half lengths plus
-    /// the margin), so only the lateral overlap remains to test per candidate.
-    overlaps_s: bool,
+    /// Whether some candidate's footprint could overlap the opponent's longitudinally here (the
+    /// gap within the reach along the line that the most turned candidate has), so the
+    /// per-candidate test below runs at all.
+    near_s: bool,
+    /// The opponent's arc length ahead of the station, m (wrapped).
+    ds: F,
+    /// Gap along the line below which the footprints (plus the margin) overlap with the
+    /// planning car heading along the line, m: its half length, the opponent's half extent
+    /// along the line turned by its heading, and the margin. Each candidate adds how much
+    /// farther its own heading turns it along.
+    reach_s: F,
+    /// How far short of its predicted place the opponent may be, m (see
+    /// [`Prediction::s_slack`]): overlap counts up to `reach_s` plus this ahead.
+    slack: F,
     /// The opponent's lateral offset, m.
     n: F,
     /// The opponent's speed, m/s.
     v: F,
-    /// Centre distance across below which the footprints (plus the margin) overlap, m.
+    /// Centre distance across below which the footprints (plus the margin) overlap with the
+    /// planning car heading along the line, m: its half width, the opponent's half extent
+    /// across the line turned by its heading, and the margin. Each candidate adds how much
+    /// farther its own heading turns it across.
     reach_n: F,
     /// The room left and right of the opponent ahead of it (see [`evaluate::pinch_room`]):
     /// the caps on the lateral distance its proximity Gaussian sees on either side, m.
@@ -218,22 +232,33 @@ fn prepare_to(ws: &mut Workspace, inputs: &PlanInputs, group: &Group, k: usize) 
         }
         ws.opponents.extend(opponents.iter().enumerate().map(|(o, opp)| {
             let ds = wrapped_gap(opp.s[k] - st.lon[0], lap);
-            let reach_s = 0.5 * (vehicle.length_m + opp.length_m) + scales.collision_margin_m;
+            let reach_s = 0.5 * vehicle.length_m + opp.half_along_at(k) + scales.collision_margin_m;
+            // A millimetre over, so the candidates' f32 reaches never pass the gate's f64 one.
+            let widest = reach_s + most_turned_along(vehicle) + 1e-3;
             let gap = scales.proximity_gap(ds, st.lon[1]);
             Opponent {
                 pinch: ws.pinch[k * opponents.len() + o],
                 log_gaussian: (-scales.proximity_ks * gap * gap - c.fade) as F,
                 // Ahead of the planner, the car may be as far as its slack short of its
-                // predicted place; with no slack this is |Δs| < reach to the bit.
-                overlaps_s: ds > -reach_s && ds < reach_s + opp.slack_at(k),
+                // predicted place.
+                near_s: ds > -widest && ds < widest + opp.slack_at(k),
+                ds: ds as F,
+                reach_s: reach_s as F,
+                slack: opp.slack_at(k) as F,
                 n: opp.n[k] as F,
                 v: opp.v[k] as F,
-                reach_n: (0.5 * (vehicle.width_m + opp.width_m) + scales.collision_margin_m) as F,
+                reach_n: (0.5 * vehicle.width_m + opp.half_across_at(k) + scales.collision_margin_m) as F,
             }
         }));
         ws.frame.push([st.pos.x, st.pos.y, st.normal.x, st.normal.y]);
         ws.stations.push(st.lanes);
     });
+}
+
+/// The most a heading turns `vehicle` farther along the line than its half length, m: at
+/// tan χ = w/l its half diagonal, √(l² + w²)/2, reaches farthest.
+fn most_turned_along(vehicle: &Vehicle) -> f64 {
+    0.5 * (libm::hypot(vehicle.length_m, vehicle.width_m) - vehicle.length_m)
 }
 
 /// What the point at each of `times` contributes whatever the group: the same values
@@ -615,9 +640,15 @@ fn point(
     // are applied last-tested first. 32-bit codes have the width of the f32 compares they come
     // from, so the loop vectorises.
     let mut code = [0u32; LANES];
+    // How much farther across the line than its half width the car reaches, turned by its
+    // heading: for the track limits and the collision check alike.
+    let corner: Lanes =
+        lanes::each(|i| lanes::max(half_l * p.sin_chi[i].abs() - half_w * (1.0 - p.cos_chi[i]), 0.0));
+    // The same along the line, for the collision check.
+    let along: Lanes =
+        lanes::each(|i| lanes::max(half_w * p.sin_chi[i].abs() - half_l * (1.0 - p.cos_chi[i]), 0.0));
     for i in 0..LANES {
-        let n = n[i];
-        let corner = lanes::max(half_l * p.sin_chi[i].abs() - half_w * (1.0 - p.cos_chi[i]), 0.0);
+        let (n, corner) = (n[i], corner[i]);
         let off = (n + corner > sh.hi) | (n - corner < sh.lo);
         let outside = lanes::max(lanes::max(n - sh.left, sh.right - n), 0.0) > sh.recovery;
         // A NaN utilisation fails too.
@@ -669,11 +700,15 @@ fn point(
                 c_pr[i] += keep(e, live[i]);
             }
         }
-        if opp.overlaps_s {
+        if opp.near_s {
             for i in 0..LANES {
                 let dn = opp.n - n[i];
+                let reach_s = opp.reach_s + along[i];
+                let overlaps = (opp.ds > -reach_s)
+                    & (opp.ds < reach_s + opp.slack)
+                    & (dn.abs() < opp.reach_n + corner[i]);
                 let hit = collision_scale * ((p.v[i] - opp.v).abs() + 1.0) * sh.inv_soon2;
-                c_c[i] += if dn.abs() < opp.reach_n { hit } else { 0.0 };
+                c_c[i] += if overlaps { hit } else { 0.0 };
             }
         }
     }

@@ -15,6 +15,11 @@ pub struct Prediction {
     pub length_m: f64,
     /// Opponent width, m.
     pub width_m: f64,
+    /// |sin χ| of the opponent's heading χ to the reference line at each time point (empty: 0,
+    /// heading along the line). Turned by χ, a car reaches ½w·cos χ + ½l·|sin χ| across the
+    /// line and ½l·cos χ + ½w·|sin χ| along it: at χ = 10° that is 0.4 m farther across than
+    /// its half width, which a check with the half width alone misses.
+    pub sin_heading: Vec<f64>,
     /// How far short of `s` the car may be at each time point, m (≥ 0; empty: nowhere): the
     /// room a planner leaves for it braking harder than predicted
     /// (see [`Prediction::with_braking_slack`]).
@@ -31,6 +36,7 @@ impl Prediction {
             v: vec![v; times.len()],
             length_m,
             width_m,
+            sin_heading: Vec::new(),
             s_slack: Vec::new(),
         }
     }
@@ -56,6 +62,7 @@ impl Prediction {
             v: Vec::new(),
             length_m,
             width_m,
+            sin_heading: Vec::new(),
             s_slack: Vec::new(),
         };
         for &t in times {
@@ -71,7 +78,9 @@ impl Prediction {
         out
     }
 
-    /// A prediction that follows the opponent's own planned states at the time points.
+    /// A prediction that follows the opponent's own planned states at the time points, turned
+    /// by their headings to the line (tan χ = ṅ/ṡ: the line taken as straight across the car,
+    /// as for its speed).
     pub fn from_states(states: &[FrenetState], length_m: f64, width_m: f64) -> Prediction {
         Prediction {
             s: states.iter().map(|p| p.s).collect(),
@@ -79,6 +88,7 @@ impl Prediction {
             v: states.iter().map(FrenetState::speed_on_straight).collect(),
             length_m,
             width_m,
+            sin_heading: states.iter().map(sin_heading).collect(),
             s_slack: Vec::new(),
         }
     }
@@ -99,10 +109,34 @@ impl Prediction {
         self
     }
 
+    /// Half the car's extent across the line at time point `k`, turned by its heading, m.
+    pub fn half_across_at(&self, k: usize) -> f64 {
+        let (sin, cos) = self.heading_at(k);
+        0.5 * self.width_m * cos + 0.5 * self.length_m * sin
+    }
+
+    /// Half the car's extent along the line at time point `k`, turned by its heading, m.
+    pub fn half_along_at(&self, k: usize) -> f64 {
+        let (sin, cos) = self.heading_at(k);
+        0.5 * self.length_m * cos + 0.5 * self.width_m * sin
+    }
+
+    /// (|sin χ|, cos χ) at time point `k`.
+    fn heading_at(&self, k: usize) -> (f64, f64) {
+        let sin = self.sin_heading.get(k).copied().unwrap_or(0.0).clamp(0.0, 1.0);
+        (sin, (1.0 - sin * sin).sqrt())
+    }
+
     /// The slack at time point `k`, m (0 where none is set).
     pub fn slack_at(&self, k: usize) -> f64 {
         self.s_slack.get(k).copied().unwrap_or(0.0)
     }
+}
+
+/// |sin χ| of the heading of a car in `state` to the line, tan χ = ṅ/ṡ (0 when it is not moving).
+fn sin_heading(state: &FrenetState) -> f64 {
+    let h = libm::hypot(state.s_dot, state.n_dot);
+    if h > 0.0 && h.is_finite() { state.n_dot.abs() / h } else { 0.0 }
 }
 
 #[cfg(test)]
