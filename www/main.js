@@ -17,8 +17,8 @@ import { setupTrainPanel } from './train_panel.js';
 const $ = (id) => document.getElementById(id);
 const errorBox = $('error');
 const trackSelect = $('track-select');
-/** The policies the page ships, by the id a link records (`&policy=careful`): run 8, the
- * default of mode RL, and its careful fine-tune (README, RL evaluation). */
+/** The policies the page ships, by the id a link records (`&policy=careful`): E, the
+ * default of mode RL, and run 8's careful fine-tune (README, RL evaluation). */
 const SHIPPED_POLICIES = {
   shipped: 'www/policies/overtake-rl.safetensors',
   careful: 'www/policies/overtake-rl-careful.safetensors',

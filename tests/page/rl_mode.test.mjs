@@ -133,12 +133,12 @@ test('the careful policy: picked in the page, named in the link, and a link repl
   // The CLI takes the whole address and runs the policy it names.
   const whole = JSON.parse(execFileSync(BIN, ['run', '--link', address, '--json'], { cwd: ROOT, encoding: 'utf8' }));
   assert.equal(whole.digest, careful.digest);
-  // The address opened on a fresh page (which starts with run 8) loads the careful policy first.
+  // The address opened on a fresh page (which starts with E) loads the careful policy first.
   const other = await openPage(env.context, address);
   assert.equal((await policy(other.page)).name, CAREFUL_FILE);
   assert.equal(await other.page.inputValue('#policy-choice'), 'careful');
   assert.equal((await other.page.evaluate(() => window.overtake.runToEnd())).digest, careful.digest);
-  // And a link naming the shipped policy brings run 8 back.
+  // And a link naming the shipped policy brings E back.
   await other.page.evaluate((hash) => { location.hash = hash; }, address.slice(address.indexOf('#')).replace('policy=careful', 'policy=shipped').replace(/&at=\d+/, ''));
   await other.page.waitForFunction((file) => window.overtake.policy().name === file, POLICY_FILE);
   assert.equal(await other.page.inputValue('#policy-choice'), 'shipped');

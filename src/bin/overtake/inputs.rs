@@ -128,7 +128,7 @@ pub fn opponent_kind(name: &str, command: &str) -> Result<OpponentKind, Failure>
 }
 
 /// The page's policies (`www/policies/`) by the id its links record (`&policy=careful`), with
-/// their page paths: run 8 (the default, first) and its careful fine-tune. Both are built into the
+/// their page paths: E (the default, first) and run 8's careful fine-tune. Both are built into the
 /// binary so that a link in mode `rl` replays here exactly as on the page.
 pub const SHIPPED_POLICIES: [(&str, &str, &[u8]); 2] = [
     (

@@ -96,7 +96,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
 }
 
 /// Mode rl's policy: the file of `--policy`, else the shipped policy a page address names
-/// (`&policy=careful`), else run 8. A policy the page had and this build does not ship
+/// (`&policy=careful`), else E. A policy the page had and this build does not ship
 /// (`local`: trained or uploaded in a browser) needs its file.
 fn rl_policy(parsed: &Parsed) -> Result<std::sync::Arc<dyn sim::WeightSelector>, Failure> {
     if let Some(path) = parsed.value("policy") {
