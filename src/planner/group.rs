@@ -644,9 +644,6 @@ fn point(
     // heading: for the track limits and the collision check alike.
     let corner: Lanes =
         lanes::each(|i| lanes::max(half_l * p.sin_chi[i].abs() - half_w * (1.0 - p.cos_chi[i]), 0.0));
-    // The same along the line, for the collision check.
-    let along: Lanes =
-        lanes::each(|i| lanes::max(half_w * p.sin_chi[i].abs() - half_l * (1.0 - p.cos_chi[i]), 0.0));
     for i in 0..LANES {
         let (n, corner) = (n[i], corner[i]);
         let off = (n + corner > sh.hi) | (n - corner < sh.lo);
@@ -701,6 +698,9 @@ fn point(
             }
         }
         if opp.near_s {
+            // The same as `corner` along the line; needed only near an opponent.
+            let along: Lanes =
+                lanes::each(|i| lanes::max(half_w * p.sin_chi[i].abs() - half_l * (1.0 - p.cos_chi[i]), 0.0));
             for i in 0..LANES {
                 let dn = opp.n - n[i];
                 let reach_s = opp.reach_s + along[i];
