@@ -1,7 +1,7 @@
 //! One World step (0.35 s) with two planning cars: the ego (NR) 30 m behind a reactive
-//! opponent on the shipped Yas Marina layout, as simulations run it and with the ego's whole
-//! fan worked out as the page runs it; plus a single planning cycle in the same run as the
-//! baseline. Native only.
+//! opponent on the shipped Yas Marina layout, as simulations run it (the default `response`
+//! prediction, and `current-plan` beside it) and with the ego's whole fan worked out as the page
+//! runs it; plus a single planning cycle in the same run as the baseline. Native only.
 
 #[cfg(not(target_arch = "wasm32"))]
 mod bench {
@@ -9,7 +9,7 @@ mod bench {
 
     use criterion::{BatchSize, Criterion};
     use overtake::planner::{self, PlannerConfig, WeightSet, fixture};
-    use overtake::sim::{Mode, OpponentKind, OpponentStart, Scenario, Setup, World};
+    use overtake::sim::{Mode, OpponentKind, OpponentStart, PredictionKind, Scenario, Setup, World};
     use overtake::track::shipped;
 
     pub fn world_step(c: &mut Criterion) {
@@ -30,6 +30,15 @@ mod bench {
         }
         c.bench_function("world step, 2 planning cars (ego NR + reactive opponent)", |b| {
             b.iter_batched(|| warm.clone(), |mut w| w.step(), BatchSize::SmallInput)
+        });
+        // The same step without the answer: one opponent plan and one ego plan fewer.
+        let current = Arc::new((*setup).clone().with_prediction(PredictionKind::CurrentPlan));
+        let mut warm_current = World::new(current, &scenario).unwrap();
+        for _ in 0..10 {
+            warm_current.step();
+        }
+        c.bench_function("world step, 2 planning cars, current-plan prediction", |b| {
+            b.iter_batched(|| warm_current.clone(), |mut w| w.step(), BatchSize::SmallInput)
         });
         // As the page runs it: the ego's whole fan worked out for drawing.
         let mut shown = warm.clone();

@@ -28,7 +28,7 @@ fn run_prints_the_contract_fields_and_the_links_digest() {
         assert!(!out[field].is_null() || field == "lap_time_s", "{field} missing: {out}");
     }
     assert_eq!(out["link"], OVAL_LINK);
-    assert_eq!(out["digest"], "85eed6d36e74c563");
+    assert_eq!(out["digest"], "921e420a142fd9e4");
     assert_eq!(
         out["overtakes"].as_u64().unwrap() as usize,
         out["overtake_times_s"].as_array().unwrap().len()
@@ -154,16 +154,16 @@ fn campaign_scales_are_used_and_reported() {
     assert_ne!(plain["rows"], scaled["rows"], "the scalings changed nothing: {plain} / {scaled}");
 }
 
-/// `--prediction current-plan` reaches the ego: the JSON names it, and against a reactive car the
-/// run changes; the default is reported as `current-plan`.
+/// `--prediction` reaches the ego: the JSON names it, and against a reactive car the run changes;
+/// the default is reported as `response`, and is the same run as asking for it.
 #[test]
 fn campaign_prediction_is_used_and_reported() {
     let (plain, last) = (ag_campaign("2", &[]), ag_campaign("2", &["--prediction", "last-plan"]));
-    assert_eq!(plain["prediction"], "current-plan");
+    assert_eq!(plain["prediction"], "response");
     assert_eq!(last["prediction"], "last-plan");
-    assert_eq!(ag_campaign("2", &["--prediction", "current-plan"])["rows"], plain["rows"]);
+    assert_eq!(ag_campaign("2", &["--prediction", "response"])["rows"], plain["rows"]);
     assert_ne!(plain["rows"], last["rows"], "the prediction changed nothing: {plain} / {last}");
-    assert_eq!(ag_campaign("2", &["--prediction", "response"])["prediction"], "response");
+    assert_eq!(ag_campaign("2", &["--prediction", "current-plan"])["prediction"], "current-plan");
 }
 
 #[test]

@@ -36,7 +36,7 @@ fn select_scores_each_policy_on_every_validation_set_and_names_the_least_collidi
     assert_eq!(policies[0]["rows"], policies[1]["rows"]);
     assert_eq!(policies[0]["hash"], policies[1]["hash"]);
     assert_eq!(json["selected"], shipped);
-    assert_eq!(json["prediction"], "current-plan");
+    assert_eq!(json["prediction"], "response");
 }
 
 /// `--prediction` reaches the validation campaigns: the JSON names it and the rows change.

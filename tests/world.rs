@@ -165,8 +165,9 @@ fn campaign_rows_summarise_the_scenarios() {
 }
 
 /// The digest of the paper's scenario on the oval over 600 m (reactive opponent 60 m ahead, NR):
-/// pinned so a native run, a Node run and the page must all reproduce it bit for bit.
-const OVAL_PAPER_DIGEST: &str = "85eed6d36e74c563";
+/// pinned so a native run, a Node run and the page must all reproduce it bit for bit. (Session 26's
+/// default `response` prediction changed it from 85eed6d36e74c563.)
+const OVAL_PAPER_DIGEST: &str = "921e420a142fd9e4";
 
 #[wasm_bindgen_test(unsupported = test)]
 fn the_paper_scenario_on_the_oval_has_its_golden_digest() {
@@ -181,8 +182,9 @@ fn the_paper_scenario_on_the_oval_has_its_golden_digest() {
 /// The digest of a close pass on the oval over 600 m: CD behind a reactive opponent 20 m ahead,
 /// which it overtakes once. The cars come within the collision term's reach, so unlike the
 /// paper's scenario (60 m ahead, never that near under NR) this pins the turned footprints of
-/// the term (session 25 changed it from 85e9d2c980874ea7), natively and in Node.
-const OVAL_CLOSE_PASS_DIGEST: &str = "3782aee8680e4992";
+/// the term (session 25 changed it from 85e9d2c980874ea7, session 26's default `response`
+/// prediction from 3782aee8680e4992), natively and in Node.
+const OVAL_CLOSE_PASS_DIGEST: &str = "18d666f593e6496c";
 
 #[wasm_bindgen_test(unsupported = test)]
 fn a_close_pass_on_the_oval_has_its_golden_digest() {
@@ -317,11 +319,14 @@ fn with_response_the_ego_also_answers_how_the_opponent_would_answer_its_plan() {
                 })
                 .collect();
             let answer = Prediction::from_states(&answer, opponent.length_m, opponent.width_m);
+            // The world keeps the answer it planned against, for the page to draw.
+            assert_eq!(world.ego_answers(), [(opponent.id, answer.clone())], "step {steps}");
             answered += 1;
             let both = ego_plan_against(&setup, ego, &[current, answer]);
             answer_mattered += usize::from(both != (first.chosen, first.candidates.total[first.chosen]));
             both
         } else {
+            assert!(world.ego_answers().is_empty(), "step {steps}");
             (first.chosen, first.candidates.total[first.chosen])
         };
         assert_eq!(made, (expected.0, expected.1.to_bits()), "step {steps}");
@@ -334,4 +339,19 @@ fn with_response_the_ego_also_answers_how_the_opponent_would_answer_its_plan() {
         answer_mattered > 5,
         "the answer changed the choice in only {answer_mattered} of {answered} steps"
     );
+}
+
+/// `response` is the default prediction (session 26). Under `current-plan`, or against the
+/// raceline follower, which never answers, the world keeps no answers (the answers themselves
+/// are checked in `with_response_the_ego_also_answers_how_the_opponent_would_answer_its_plan`).
+#[wasm_bindgen_test(unsupported = test)]
+fn only_a_reactive_car_under_response_leaves_answers() {
+    assert_eq!(PredictionKind::default(), PredictionKind::Response);
+    let near = |kind| OpponentStart { kind, gap_m: 20.0, n_m: 0.0, v_mps: None };
+    let reactive = scenario(Mode::Ag, near(OpponentKind::Reactive));
+    assert_eq!(World::new(oval(), &reactive).unwrap().ego_answers().len(), 1);
+    let current = Arc::new((*oval()).clone().with_prediction(PredictionKind::CurrentPlan));
+    assert!(World::new(current, &reactive).unwrap().ego_answers().is_empty());
+    let follower = scenario(Mode::Ag, near(OpponentKind::Raceline));
+    assert!(World::new(oval(), &follower).unwrap().ego_answers().is_empty());
 }

@@ -22,13 +22,15 @@ pub enum PredictionKind {
     /// The plan the other car has made at this step, from the same snapshot (its last plan
     /// until it has made one). The world gives it to the ego alone: opponents plan first
     /// (against the ego's last plan) and predict as with `LastPlan`, so the ego answers the
-    /// move they make now instead of the one they made a step ago. The default.
-    #[default]
+    /// move they make now instead of the one they made a step ago.
     CurrentPlan,
     /// `CurrentPlan`, and also how each reactive opponent in the ego's interaction zone would
     /// answer the ego's plan at the next step: the world plans that answer (from the opponent's
     /// state a step along its current plan, against the ego's plan) and the ego plans again
-    /// against both. Opponents predict as with `LastPlan`.
+    /// against both. Opponents predict as with `LastPlan`. The default: a reactive car that
+    /// moves across into the ego's path when the ego closes on it is foreseen a step before it
+    /// moves, which `CurrentPlan` cannot see (see the README's "Predicting the answer").
+    #[default]
     Response,
 }
 

@@ -131,6 +131,8 @@ pub struct World {
     step_limit: usize,
     /// How far the ego's candidates are worked out (see [`World::show_candidates`]).
     ego_detail: Detail,
+    /// The answers the ego's current plan was also made against (see [`World::ego_answers`]).
+    ego_answers: Vec<(u32, Prediction)>,
 }
 
 impl World {
@@ -214,6 +216,7 @@ impl World {
             ego_planned: false,
             step_limit: MAX_STEPS,
             ego_detail: Detail::Choice,
+            ego_answers: Vec::new(),
             setup,
         };
         for (i, o) in scenario.opponents.iter().enumerate() {
@@ -531,13 +534,23 @@ impl World {
         let setup = Arc::clone(&self.setup);
         let mut predictions = self.predictions_for(0);
         self.cars[0].replan(&setup, &predictions, self.ego_detail);
+        self.ego_answers.clear();
         if setup.prediction == PredictionKind::Response {
-            let answers = self.answers_to_ego();
-            if !answers.is_empty() {
-                predictions.extend(answers);
+            self.ego_answers = self.answers_to_ego();
+            if !self.ego_answers.is_empty() {
+                predictions.extend(self.ego_answers.iter().map(|(_, answer)| answer.clone()));
                 self.cars[0].replan(&setup, &predictions, self.ego_detail);
             }
         }
+    }
+
+    /// Under [`PredictionKind::Response`], each reactive opponent's predicted answer to the
+    /// ego's first plan of this step, which the ego's current plan was made against besides the
+    /// opponents' current plans: (the opponent's [`Car::id`], its answer over the planner's
+    /// times). Empty under the other predictions, and when no reactive opponent is in the ego's
+    /// interaction zone.
+    pub fn ego_answers(&self) -> &[(u32, Prediction)] {
+        &self.ego_answers
     }
 
     /// How each reactive opponent in the ego's interaction zone would plan at the next step if
@@ -545,7 +558,7 @@ impl World {
     /// the ego's and the others' plans from there, as each would see them as last plans then.
     /// Each answer is over the ego's times: the opponent's current plan for the first step,
     /// then the answer.
-    fn answers_to_ego(&self) -> Vec<Prediction> {
+    fn answers_to_ego(&self) -> Vec<(u32, Prediction)> {
         let times = self.setup.config.times();
         let later: Vec<f64> = times.iter().map(|t| t + PLANNING_STEP_S).collect();
         let line = self.setup.ego_reference.line();
@@ -571,7 +584,7 @@ impl World {
                     if t < PLANNING_STEP_S { plan.state_at(t) } else { answer.state_at(t - PLANNING_STEP_S) }
                 })
                 .collect();
-            answers.push(Prediction::from_states(&states, car.length_m, car.width_m));
+            answers.push((car.id, Prediction::from_states(&states, car.length_m, car.width_m)));
         }
         answers
     }

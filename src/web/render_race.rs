@@ -7,6 +7,7 @@ use web_sys::CanvasRenderingContext2d;
 
 use super::race::Race;
 use crate::geometry::Frenet;
+use crate::planner::Prediction;
 use crate::sim::collision::Footprint;
 use crate::sim::zone::{ZONE_AHEAD_M, ZONE_BEHIND_M};
 use crate::sim::{Event, EventKind, Role, Setup};
@@ -18,6 +19,9 @@ pub const EGO_FILL: &str = "#0f766e";
 pub const OPPONENT_FILL: &str = "#ea580c";
 /// Dashes of an opponent's predicted trajectory.
 pub const PREDICTION_STROKE: &str = "rgba(234,88,12,0.9)";
+/// Dots of a reactive opponent's predicted answer to the ego's plan: fainter than its plan, which
+/// it follows for the first step.
+pub const ANSWER_STROKE: &str = "rgba(234,88,12,0.55)";
 /// The interaction zone's shading: light enough that the edges and the fan show through.
 const ZONE_FILL: &str = "rgba(245,158,11,0.16)";
 /// The collision marker.
@@ -63,28 +67,41 @@ pub fn zone_bands(
 }
 
 /// Draws, as a dashed polyline, how the ego's planner predicts each opponent over its horizon
-/// (`Car::prediction` with the setup's prediction kind: exactly what it plans against). Nothing
-/// once the run is over: no one plans then.
+/// (`Car::prediction` with the setup's prediction kind), and dotted, under the `response`
+/// prediction, each nearby reactive opponent's predicted answer to the ego's plan: together
+/// exactly what the ego plans against. Nothing once the run is over: no one plans then.
 pub fn predictions(ctx: &CanvasRenderingContext2d, race: &Race, view: &ViewTransform, dpr: f64) {
     if race.world.end.is_some() {
         return;
     }
     let setup = race.world.setup();
-    let line = setup.ego_reference.line();
     let times = setup.config.times();
-    let dash = js_sys::Array::of2(&JsValue::from(5.0 * dpr), &JsValue::from(4.0 * dpr));
-    let _ = ctx.set_line_dash(&dash);
-    ctx.set_stroke_style_str(PREDICTION_STROKE);
     ctx.set_line_width(2.0 * dpr);
+    set_dash(ctx, 5.0 * dpr, 4.0 * dpr);
+    ctx.set_stroke_style_str(PREDICTION_STROKE);
     for car in opponents(race) {
-        let prediction = car.prediction(&times, setup.prediction, &setup.ego_reference);
-        ctx.begin_path();
-        let points =
-            prediction.s.iter().zip(&prediction.n).map(|(&s, &n)| line.to_cartesian(Frenet { s, n }));
-        super::render::trace_path(ctx, view, points);
-        ctx.stroke();
+        path(ctx, setup, &car.prediction(&times, setup.prediction, &setup.ego_reference), view);
+    }
+    set_dash(ctx, 1.5 * dpr, 3.5 * dpr);
+    ctx.set_stroke_style_str(ANSWER_STROKE);
+    for (_, answer) in race.world.ego_answers() {
+        path(ctx, setup, answer, view);
     }
     let _ = ctx.set_line_dash(&js_sys::Array::new());
+}
+
+/// Dashes of `on` px drawn, `off` px gap.
+fn set_dash(ctx: &CanvasRenderingContext2d, on: f64, off: f64) {
+    let _ = ctx.set_line_dash(&js_sys::Array::of2(&JsValue::from(on), &JsValue::from(off)));
+}
+
+/// Strokes a prediction's stations as a polyline on the ego's raceline.
+fn path(ctx: &CanvasRenderingContext2d, setup: &Setup, prediction: &Prediction, view: &ViewTransform) {
+    let line = setup.ego_reference.line();
+    ctx.begin_path();
+    let points = prediction.s.iter().zip(&prediction.n).map(|(&s, &n)| line.to_cartesian(Frenet { s, n }));
+    super::render::trace_path(ctx, view, points);
+    ctx.stroke();
 }
 
 /// Draws every car as drawn `fraction` through the step: opponents first, the ego on top.

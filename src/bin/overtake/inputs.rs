@@ -100,7 +100,7 @@ pub fn setup_with(
         .map_err(|e| Failure::usage(format!("{command}: {name}: {e}")))
 }
 
-/// The prediction named by `--prediction` (default `current-plan`).
+/// The prediction named by `--prediction` (default `response`).
 pub fn prediction(value: Option<&str>, command: &str) -> Result<PredictionKind, Failure> {
     value.map_or(Ok(PredictionKind::default()), |name| {
         PredictionKind::from_name(name).map_err(|e| Failure::usage(format!("{command}: --prediction: {e}")))
