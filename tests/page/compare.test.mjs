@@ -8,13 +8,22 @@ import { SCREENSHOTS, colourDistance, openPage, useServerAndBrowser } from './ha
 
 const env = useServerAndBrowser();
 
-/** The view canvas pixel at CSS point `[x, y]`. */
-const pixelAt = (page, [x, y]) =>
-  page.evaluate(([cx, cy]) => {
+/**
+ * The view canvas pixels within `r` CSS px of CSS point `[x, y]`, each `[r, g, b]`, row by row. A
+ * block rather than one pixel: at this zoom a car is a few pixels, and the race's own cars, drawn
+ * over the ghost, may cover its centre (a white outline) while the rest of it shows.
+ */
+const pixelsAround = (page, [x, y], r) =>
+  page.evaluate(([cx, cy, cr]) => {
     const canvas = document.getElementById('view');
     const dpr = canvas.width / canvas.clientWidth;
-    return Array.from(canvas.getContext('2d').getImageData(Math.round(cx * dpr), Math.round(cy * dpr), 1, 1).data.slice(0, 3));
-  }, [x, y]);
+    const half = Math.max(1, Math.round(cr * dpr));
+    const side = 2 * half + 1;
+    const data = canvas.getContext('2d').getImageData(Math.round(cx * dpr) - half, Math.round(cy * dpr) - half, side, side).data;
+    const out = [];
+    for (let i = 0; i < data.length; i += 4) out.push([data[i], data[i + 1], data[i + 2]]);
+    return out;
+  }, [x, y, r]);
 
 test('a ghost in another mode runs beside the race, drawn and measured side by side', async () => {
   const { page, errors } = await openPage(env.context, env.url);
@@ -38,12 +47,13 @@ test('a ghost in another mode runs beside the race, drawn and measured side by s
   await o(() => window.overtake.setFollow(true));
   const at = await o(() => window.overtake.ghostProbe());
   assert.equal(at.length, 2);
-  const withGhost = await pixelAt(page, at);
+  const withGhost = await pixelsAround(page, at, 2);
   await page.screenshot({ path: join(SCREENSHOTS, 'compare-ghost.png') });
   assert.equal(await o(() => window.overtake.setCompare('')), true);
   await o(() => window.overtake.setFollow(true));
-  const without = await pixelAt(page, at);
-  assert.ok(colourDistance(withGhost, without) > 25, `ghost pixel ${withGhost} vs ${without}`);
+  const without = await pixelsAround(page, at, 2);
+  const changed = withGhost.filter((p, i) => colourDistance(p, without[i]) > 25).length;
+  assert.ok(changed >= 3, `${changed} of ${withGhost.length} pixels around the ghost changed`);
   assert.equal(await page.isVisible('[data-ghost-metric="digest"]'), false);
 
   // The ghost is the AG race itself: running AG directly for 30 steps gives its digest.
