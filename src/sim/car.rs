@@ -29,7 +29,8 @@ pub enum PredictionKind {
     /// state a step along its current plan, against the ego's plan) and the ego plans again
     /// against both. Opponents predict as with `LastPlan`. The default: a reactive car that
     /// moves across into the ego's path when the ego closes on it is foreseen a step before it
-    /// moves, which `CurrentPlan` cannot see (see the README's "Predicting the answer").
+    /// moves, which `CurrentPlan` cannot see (the README's "Response as the default (session
+    /// 26)" has the figures).
     #[default]
     Response,
 }
