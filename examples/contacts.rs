@@ -3,12 +3,24 @@
 //! before the contact that was, how many fallback steps (no feasible candidate) came after it,
 //! and the ego's and opponent's states at both steps. Run with
 //! `cargo run --release --example contacts -- TRACK raceline|reactive nr|ag|cd|rl[:POLICY] [SCENARIOS] [SEED] [SCALES] [PREDICTION]`
-//! (defaults 40, 1, none and `current-plan`, the campaign's own scenarios; SCALES is the text of
+//! (defaults 40, 1, none and `response`, the campaign's own scenarios; SCALES is the text of
 //! `campaign --scales`, e.g. `k_n=0.1,pinch=2.5`, or `-` for none, and PREDICTION a name of
 //! `campaign --prediction`). Mode `rl` runs the shipped policy, `rl:FILE` another
 //! checkpoint; each contact then also lists the weight set the policy chose at its last steps,
-//! and the end a tally of the set in use at the contacts. The README's simulator calibration
-//! and RL evaluation quote it.
+//! and the end a tally of the set in use at the contacts. For every contact it also looks for
+//! the latest of the last [`ESCAPE_STEPS`] steps from which holding one set of the library
+//! (the policy's, or NR, AG and CD) to [`ESCAPE_MARGIN_S`] past the contact time avoids it: a
+//! contact with such a step is one a selector could have avoided, one without is the
+//! planner's. The README's simulator calibration and RL evaluation quote it.
+
+/// How many steps before a contact the escape search goes back (10.5 s).
+#[cfg(not(target_arch = "wasm32"))]
+const ESCAPE_STEPS: usize = 30;
+
+/// How long past the original contact time a held set must stay free of contact to count as an
+/// escape, s.
+#[cfg(not(target_arch = "wasm32"))]
+const ESCAPE_MARGIN_S: f64 = 5.0;
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() {
@@ -20,8 +32,9 @@ fn main() {
 
 #[cfg(not(target_arch = "wasm32"))]
 fn run() -> Result<(), String> {
-    use overtake::planner::{CostScales, FrenetState, PlannerConfig, WeightSet};
+    use overtake::planner::{CostScales, FrenetState, PLANNING_STEP_S, PlannerConfig, WeightSet};
     use overtake::rl::PolicySelector;
+    use overtake::rl::race_env::{Action, paper_library};
     use overtake::sim::campaign::{self, CampaignSpec};
     use overtake::sim::scenario::{Mode, OpponentKind};
     use overtake::sim::{PredictionKind, Setup, WeightSelector, World};
@@ -38,7 +51,7 @@ fn run() -> Result<(), String> {
     let opponent = OpponentKind::from_name(opponent)
         .ok_or_else(|| format!("opponent: expected raceline or reactive, got {opponent:?}"))?;
     // The policy's selector and its library's names, in mode rl.
-    let policy: Option<(Arc<dyn WeightSelector>, Vec<String>)> = match mode.strip_prefix("rl") {
+    let policy: Option<(Arc<dyn WeightSelector>, Vec<Action>)> = match mode.strip_prefix("rl") {
         Some(rest) => {
             let path = match rest.strip_prefix(':') {
                 Some(file) => file.to_owned(),
@@ -50,8 +63,8 @@ fn run() -> Result<(), String> {
             let bytes = std::fs::read(&path).map_err(|e| format!("policy {path}: {e}"))?;
             let selector =
                 PolicySelector::from_bytes(&bytes, &path).map_err(|e| format!("policy {path}: {e}"))?;
-            let names = selector.library().iter().map(|a| a.name.clone()).collect();
-            Some((Arc::new(selector), names))
+            let library = selector.library().to_vec();
+            Some((Arc::new(selector), library))
         }
         None => None,
     };
@@ -77,6 +90,11 @@ fn run() -> Result<(), String> {
     let mut gaps = Vec::new();
     // Contacts by the set the policy had chosen for the plan driven into them (mode rl).
     let mut at_contact = std::collections::BTreeMap::<&str, usize>::new();
+    // The sets the escape search holds: the policy's library, or the paper's.
+    let library = policy.as_ref().map_or_else(paper_library, |p| p.1.clone());
+    // Steps before their contacts of the latest escapes found, one per contact that has one.
+    let mut escapes = Vec::new();
+    let mut contacts = 0;
     for k in 0..scenarios {
         let scenario = campaign::scenario(&setup, &spec, mode, k);
         let mut world = World::for_mode(Arc::clone(&setup), &scenario, policy.as_ref().map(|p| &p.0))?;
@@ -89,7 +107,13 @@ fn run() -> Result<(), String> {
         let (mut last, mut last_free) = (None, None);
         let (mut steps, mut fallbacks_since_free) = (0, 0);
         let mut chosen = Vec::new();
+        // The world before each of the last ESCAPE_STEPS steps, oldest first.
+        let mut before = std::collections::VecDeque::with_capacity(ESCAPE_STEPS);
         while world.end.is_none() {
+            if before.len() == ESCAPE_STEPS {
+                before.pop_front();
+            }
+            before.push_back(world.clone());
             if let (Some(ego), Some(opp)) = (world.cars.first(), world.cars.get(1)) {
                 let (feasible, free) = ego.plan.as_ref().map_or((0, 0), |p| {
                     let c = &p.candidates;
@@ -126,6 +150,7 @@ fn run() -> Result<(), String> {
                 o.s_ddot,
             )
         };
+        contacts += 1;
         println!("scenario {k}: contact at t = {:.2} s", world.time_s());
         match last_free {
             Some(step) => {
@@ -141,9 +166,30 @@ fn run() -> Result<(), String> {
         }
         if let (Some((_, names)), Some(&set)) = (&policy, chosen.last()) {
             let last: Vec<&str> =
-                chosen[chosen.len().saturating_sub(10)..].iter().map(|&k| names[k].as_str()).collect();
+                chosen[chosen.len().saturating_sub(10)..].iter().map(|&k| names[k].name.as_str()).collect();
             println!("  sets chosen, last 10 steps: {}", last.join(" "));
-            *at_contact.entry(names[set].as_str()).or_default() += 1;
+            *at_contact.entry(names[set].name.as_str()).or_default() += 1;
+        }
+        let contact_s = world.time_s();
+        // Latest first: the first step with an escape is the answer.
+        let latest = before.iter().rev().enumerate().find_map(|(back, snapshot)| {
+            let holding: Vec<&str> = library
+                .iter()
+                .filter(|action| !collides_holding(snapshot, action.weights, contact_s + ESCAPE_MARGIN_S))
+                .map(|action| action.name.as_str())
+                .collect();
+            (!holding.is_empty()).then_some((back + 1, holding))
+        });
+        match latest {
+            Some((back, holding)) => {
+                escapes.push(back);
+                println!(
+                    "  latest escape: {back} steps ({:.2} s) before, holding {}",
+                    back as f64 * PLANNING_STEP_S,
+                    holding.join(" or ")
+                );
+            }
+            None => println!("  no set held from any of the last {} steps avoids it", before.len()),
         }
     }
     gaps.sort_unstable();
@@ -152,7 +198,32 @@ fn run() -> Result<(), String> {
     if !at_contact.is_empty() {
         println!("set in use at the contacts: {at_contact:?}");
     }
+    escapes.sort_unstable();
+    let median = escapes.get(escapes.len() / 2).map_or("-".into(), |g| g.to_string());
+    println!(
+        "contacts a held set avoids: {} of {contacts}, latest escape (median): {median} steps before",
+        escapes.len()
+    );
     Ok(())
+}
+
+/// Whether the ego of `snapshot`, made to hold `weights` from its current step on (its plan
+/// for that step made again), still collides before `until_s` (s, world time).
+#[cfg(not(target_arch = "wasm32"))]
+fn collides_holding(
+    snapshot: &overtake::sim::World,
+    weights: overtake::planner::WeightSet,
+    until_s: f64,
+) -> bool {
+    let mut world = snapshot.clone();
+    // Only the choice matters here; the run is the same either way.
+    world.show_candidates(false);
+    world.set_selector(None);
+    world.set_ego_weights(weights);
+    while world.end.is_none() && world.time_s() < until_s {
+        world.step();
+    }
+    world.metrics.collision
 }
 
 #[cfg(target_arch = "wasm32")]
