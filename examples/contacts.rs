@@ -50,8 +50,9 @@ fn run() -> Result<(), String> {
     let (scenarios, seed) = (number(3, 40, "SCENARIOS")? as usize, number(4, 1, "SEED")?);
     let opponent = OpponentKind::from_name(opponent)
         .ok_or_else(|| format!("opponent: expected raceline or reactive, got {opponent:?}"))?;
-    // The policy's selector and its library's names, in mode rl.
-    let policy: Option<(Arc<dyn WeightSelector>, Vec<Action>)> = match mode.strip_prefix("rl") {
+    // The policy's selector in mode rl, and the sets the escape search holds: the policy's
+    // library, or the paper's.
+    let (policy, library): (Option<Arc<dyn WeightSelector>>, Vec<Action>) = match mode.strip_prefix("rl") {
         Some(rest) => {
             let path = match rest.strip_prefix(':') {
                 Some(file) => file.to_owned(),
@@ -64,9 +65,9 @@ fn run() -> Result<(), String> {
             let selector =
                 PolicySelector::from_bytes(&bytes, &path).map_err(|e| format!("policy {path}: {e}"))?;
             let library = selector.library().to_vec();
-            Some((Arc::new(selector), library))
+            (Some(Arc::new(selector)), library)
         }
-        None => None,
+        None => (None, paper_library()),
     };
     let mode = match policy {
         Some(_) => Mode::Rl,
@@ -90,14 +91,12 @@ fn run() -> Result<(), String> {
     let mut gaps = Vec::new();
     // Contacts by the set the policy had chosen for the plan driven into them (mode rl).
     let mut at_contact = std::collections::BTreeMap::<&str, usize>::new();
-    // The sets the escape search holds: the policy's library, or the paper's.
-    let library = policy.as_ref().map_or_else(paper_library, |p| p.1.clone());
     // Steps before their contacts of the latest escapes found, one per contact that has one.
     let mut escapes = Vec::new();
     let mut contacts = 0;
     for k in 0..scenarios {
         let scenario = campaign::scenario(&setup, &spec, mode, k);
-        let mut world = World::for_mode(Arc::clone(&setup), &scenario, policy.as_ref().map(|p| &p.0))?;
+        let mut world = World::for_mode(Arc::clone(&setup), &scenario, policy.as_ref())?;
         // Every candidate worked out in full, so the counts below are of the whole fan: the
         // simulator's own plans stop hopeless candidates early and would count those as failed.
         // The run is the same either way.
@@ -107,13 +106,7 @@ fn run() -> Result<(), String> {
         let (mut last, mut last_free) = (None, None);
         let (mut steps, mut fallbacks_since_free) = (0, 0);
         let mut chosen = Vec::new();
-        // The world before each of the last ESCAPE_STEPS steps, oldest first.
-        let mut before = std::collections::VecDeque::with_capacity(ESCAPE_STEPS);
         while world.end.is_none() {
-            if before.len() == ESCAPE_STEPS {
-                before.pop_front();
-            }
-            before.push_back(world.clone());
             if let (Some(ego), Some(opp)) = (world.cars.first(), world.cars.get(1)) {
                 let (feasible, free) = ego.plan.as_ref().map_or((0, 0), |p| {
                     let c = &p.candidates;
@@ -164,18 +157,20 @@ fn run() -> Result<(), String> {
         if let Some(step) = last {
             println!("  last step:                 {}", describe(step));
         }
-        if let (Some((_, names)), Some(&set)) = (&policy, chosen.last()) {
+        // `chosen` holds indices into the policy's library, which `library` is in mode rl.
+        if let Some(&set) = chosen.last() {
             let last: Vec<&str> =
-                chosen[chosen.len().saturating_sub(10)..].iter().map(|&k| names[k].name.as_str()).collect();
+                chosen[chosen.len().saturating_sub(10)..].iter().map(|&k| library[k].name.as_str()).collect();
             println!("  sets chosen, last 10 steps: {}", last.join(" "));
-            *at_contact.entry(names[set].name.as_str()).or_default() += 1;
+            *at_contact.entry(library[set].name.as_str()).or_default() += 1;
         }
-        let contact_s = world.time_s();
+        let before = last_steps(&setup, &scenario, policy.as_ref(), steps, &world.digest())?;
+        let until_s = world.time_s() + ESCAPE_MARGIN_S;
         // Latest first: the first step with an escape is the answer.
         let latest = before.iter().rev().enumerate().find_map(|(back, snapshot)| {
             let holding: Vec<&str> = library
                 .iter()
-                .filter(|action| !collides_holding(snapshot, action.weights, contact_s + ESCAPE_MARGIN_S))
+                .filter(|action| !collides_holding(snapshot, action.weights, until_s))
                 .map(|action| action.name.as_str())
                 .collect();
             (!holding.is_empty()).then_some((back + 1, holding))
@@ -192,19 +187,55 @@ fn run() -> Result<(), String> {
             None => println!("  no set held from any of the last {} steps avoids it", before.len()),
         }
     }
-    gaps.sort_unstable();
-    let median = gaps.get(gaps.len() / 2).map_or("-".into(), |g| g.to_string());
-    println!("contacts with a free plan before them: {}, steps between (median): {median}", gaps.len());
+    println!(
+        "contacts with a free plan before them: {}, steps between (median): {}",
+        gaps.len(),
+        median(&mut gaps)
+    );
     if !at_contact.is_empty() {
         println!("set in use at the contacts: {at_contact:?}");
     }
-    escapes.sort_unstable();
-    let median = escapes.get(escapes.len() / 2).map_or("-".into(), |g| g.to_string());
     println!(
-        "contacts a held set avoids: {} of {contacts}, latest escape (median): {median} steps before",
-        escapes.len()
+        "contacts a held set avoids: {} of {contacts}, latest escape (median): {} steps before",
+        escapes.len(),
+        median(&mut escapes)
     );
     Ok(())
+}
+
+/// The median of `counts` (the upper one of an even count), or `-` for none.
+#[cfg(not(target_arch = "wasm32"))]
+fn median(counts: &mut [usize]) -> String {
+    counts.sort_unstable();
+    counts.get(counts.len() / 2).map_or("-".into(), usize::to_string)
+}
+
+/// The world before each of the last [`ESCAPE_STEPS`] of the `steps` steps of `scenario`'s
+/// run, oldest first. The run is made again rather than copied at every step while it is
+/// watched, so only the scenarios that end in a contact pay for copies; it is made with the
+/// simulator's own plans (not the full fan), which drive the same run, and its digest must
+/// be `digest`, the watched run's.
+#[cfg(not(target_arch = "wasm32"))]
+fn last_steps(
+    setup: &std::sync::Arc<overtake::sim::Setup>,
+    scenario: &overtake::sim::Scenario,
+    selector: Option<&std::sync::Arc<dyn overtake::sim::WeightSelector>>,
+    steps: usize,
+    digest: &str,
+) -> Result<Vec<overtake::sim::World>, String> {
+    let mut world = overtake::sim::World::for_mode(std::sync::Arc::clone(setup), scenario, selector)?;
+    let first = steps.saturating_sub(ESCAPE_STEPS);
+    let mut before = Vec::with_capacity(steps - first);
+    for step in 0..steps {
+        if step >= first {
+            before.push(world.clone());
+        }
+        world.step();
+    }
+    if world.digest() != digest {
+        return Err(format!("replay of the run: digest {} differs from the run's {digest}", world.digest()));
+    }
+    Ok(before)
 }
 
 /// Whether the ego of `snapshot`, made to hold `weights` from its current step on (its plan
@@ -216,8 +247,6 @@ fn collides_holding(
     until_s: f64,
 ) -> bool {
     let mut world = snapshot.clone();
-    // Only the choice matters here; the run is the same either way.
-    world.show_candidates(false);
     world.set_selector(None);
     world.set_ego_weights(weights);
     while world.end.is_none() && world.time_s() < until_s {
