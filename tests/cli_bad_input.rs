@@ -176,6 +176,18 @@ const CASES: &[Case] = &[
         &["campaign", "--track", "oval", "--opponent", "reactive", "--modes", "rl", "--policy", "Cargo.toml"],
         &["--policy", "Cargo.toml"],
     ),
+    case(
+        &["campaign", "--track", "oval", "--opponent", "reactive", "--modes", "rl", "--shield", "soon"],
+        &["--shield", "`soon`", "seconds"],
+    ),
+    case(
+        &["campaign", "--track", "oval", "--opponent", "reactive", "--modes", "rl", "--shield", "12"],
+        &["--shield", "`12`", "(0, 10]"],
+    ),
+    case(
+        &["campaign", "--track", "oval", "--opponent", "reactive", "--modes", "nr", "--shield", "4"],
+        &["--shield", "mode rl"],
+    ),
     // train
     case(
         &["train", "--out", "{tmp}/p.safetensors", "--track", "{tmp}/missing.csv"],

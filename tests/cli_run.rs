@@ -259,3 +259,20 @@ fn mode_rl_runs_the_shipped_policy_or_a_given_one_and_refuses_bad_files() {
         rows["rows"].as_array().unwrap().iter().map(|r| r["mode"].as_str().unwrap()).collect();
     assert_eq!(modes, ["nr", "rl"]);
 }
+
+#[test]
+fn a_page_address_names_the_shield_it_raced_behind_and_a_bad_one_is_refused() {
+    let link = OVAL_LINK.replace("mode=nr", "mode=rl");
+    let flag = json(&overtake(&["run", "--link", &link, "--shield", "4", "--json"]));
+    let option = json(&overtake(&["run", "--link", &format!("#{link}&follow=1&shield=4"), "--json"]));
+    assert_eq!(flag["digest"], option["digest"], "the page option and the flag are one shield");
+    let longer = json(&overtake(&["run", "--link", &format!("{link}&shield=4"), "--shield", "6", "--json"]));
+    let six = json(&overtake(&["run", "--link", &link, "--shield", "6", "--json"]));
+    assert_eq!(longer["digest"], six["digest"], "--shield wins over the address");
+    let bad = overtake(&["run", "--link", &format!("{link}&shield=x")]);
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("--link: option shield `x` must be a number of seconds"), "{err}");
+    let stray = overtake(&["run", "--link", OVAL_LINK, "--shield", "4"]);
+    assert!(String::from_utf8_lossy(&stray.stderr).contains("--shield is used only with mode rl"));
+}

@@ -77,4 +77,13 @@ impl WeightSelector for PolicySelector {
     fn name(&self) -> &str {
         &self.name
     }
+
+    /// The greedy choice, then the other sets by falling probability (ties in library order).
+    fn ranked(&self, world: &World) -> Vec<(usize, WeightSet)> {
+        let probabilities = self.probabilities(world);
+        let first = self.select(world).0;
+        let mut order: Vec<usize> = (0..self.library.len()).filter(|&i| i != first).collect();
+        order.sort_by(|&a, &b| probabilities[b].total_cmp(&probabilities[a]));
+        std::iter::once(first).chain(order).map(|i| (i, self.library[i].weights)).collect()
+    }
 }

@@ -14,6 +14,7 @@ pub mod scenario;
 mod selector;
 mod setup;
 pub mod shard;
+pub mod shield;
 // Catches panics per run and needs worker threads: native only.
 #[cfg(not(target_arch = "wasm32"))]
 pub mod soak;
@@ -30,6 +31,7 @@ pub use scenario::{EgoStart, Mode, OpponentKind, OpponentStart, Scenario};
 pub use selector::WeightSelector;
 pub use setup::{OPPONENT_ACCELERATION_SHARE, Setup};
 pub use shard::Shard;
+pub use shield::Shield;
 pub use world::{
     End, Event, EventKind, MAX_STEPS, MAX_SUB_STEP_S, OVERTAKE_AHEAD_M, RESPAWN_AHEAD_M, RESPAWN_GAP_RANGE_M,
     RESPAWN_OFFSET_RANGE_M, World, spawn_offset, spawn_speed, start_braking,

@@ -14,6 +14,13 @@ pub trait WeightSelector: Send + Sync {
 
     /// A short name for traces and errors (e.g. the policy file's).
     fn name(&self) -> &str;
+
+    /// Every set the selector would take in `world`, its choice ([`WeightSelector::select`])
+    /// first and the rest from the most to the least preferred (index, weights). The default
+    /// knows only the choice.
+    fn ranked(&self, world: &World) -> Vec<(usize, WeightSet)> {
+        vec![self.select(world)]
+    }
 }
 
 impl fmt::Debug for dyn WeightSelector {

@@ -516,8 +516,14 @@ impl World {
             self.selection = Some(index);
             self.cars[0].weights = weights;
         }
+        self.plan_selected(&predictions);
+    }
+
+    /// The rest of [`World::replan_all`] once the ego's weights are chosen: the opponents plan
+    /// against `predictions` (theirs, from the step's snapshot), then the ego.
+    fn plan_selected(&mut self, predictions: &[Vec<Prediction>]) {
         let setup = Arc::clone(&self.setup);
-        for (car, predictions) in self.cars.iter_mut().skip(1).zip(&predictions) {
+        for (car, predictions) in self.cars.iter_mut().skip(1).zip(predictions) {
             car.replan(&setup, predictions, Detail::Choice);
         }
         // The ego plans last: with `CurrentPlan` it predicts the plans just made.
@@ -525,6 +531,29 @@ impl World {
             self.plan_ego();
         }
         self.ego_planned = !self.driven;
+    }
+
+    /// While a selector chooses (inside a step's planning, as [`WeightSelector::select`] sees
+    /// the world): a copy of the world that goes on from here as if the selector had returned
+    /// `weights` and the ego held them from then on, run until `until_s` (s, world time) or its
+    /// end. Returns the copy's collision time (s), or `None` if it ran clear. The copy has no
+    /// selector and draws its respawns from its own copy of the world's generator, so it is the
+    /// world's own future under that choice, to the bit.
+    pub fn collision_holding(&self, weights: WeightSet, until_s: f64) -> Option<f64> {
+        let mut world = self.clone();
+        world.selector = None;
+        world.selection = None;
+        world.trace = None;
+        world.ego_detail = Detail::Choice;
+        world.cars[0].weights = weights;
+        let predictions: Vec<Vec<Prediction>> = (1..world.cars.len())
+            .map(|i| if world.cars[i].reactive() { world.predictions_for(i) } else { Vec::new() })
+            .collect();
+        world.plan_selected(&predictions);
+        while world.end.is_none() && world.time_s() < until_s - 1e-9 {
+            world.step();
+        }
+        world.metrics.collision_time_s.filter(|_| world.metrics.collision)
     }
 
     /// Plans the ego's current step against the others' predictions; with

@@ -1,7 +1,7 @@
 //! `overtake campaign --track FILE|ID --opponent raceline|reactive --modes nr,ag,cd[,rl]
 //! [--policy FILE.safetensors] [--scenarios N] [--seed N] [--threads N] [--scales K=V,...]
-//! [--prediction last-plan|current-plan|response] [--json]`: the paper's Table I for one track and opponent kind; `rl` runs the trained policy
-//! of `--policy` (default: the shipped one); `--scales` changes the planner's cost scalings
+//! [--prediction last-plan|current-plan|response] [--shield SECONDS] [--json]`: the paper's Table I for one track and opponent kind; `rl` runs the trained policy
+//! of `--policy` (default: the shipped one), behind a lookahead shield over `--shield` seconds if given; `--scales` changes the planner's cost scalings
 //! for every car (calibration runs), `--prediction` how planning cars predict the others. With `--shard K/N [--out FILE.json]` it runs every N-th scenario from the
 //! K-th and writes a part file for `overtake merge`.
 
@@ -30,6 +30,7 @@ const SPEC: Spec = Spec {
         "out",
         "scales",
         "prediction",
+        "shield",
     ],
     flags: &["json"],
 };
@@ -78,10 +79,14 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         match (parsed.value("policy"), spec.modes.contains(&overtake::sim::Mode::Rl)) {
             (path, true) => {
                 let (bytes, name) = inputs::policy_bytes(path, "campaign")?;
+                let selector = inputs::selector(&bytes, name, "campaign", "policy")?;
                 (
-                    Some(inputs::selector(&bytes, name, "campaign", "policy")?),
+                    Some(inputs::shielded(selector, parsed.value("shield"), "campaign")?),
                     Some(inputs::hash_bytes(&bytes)),
                 )
+            }
+            (_, false) if parsed.value("shield").is_some() => {
+                return Err(Failure::usage("campaign: --shield is used only with mode rl in --modes"));
             }
             (Some(_), false) => {
                 return Err(Failure::usage("campaign: --policy is used only with mode rl in --modes"));
@@ -115,6 +120,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             options: [
                 parsed.value("scales").map(|_| ("scales".to_owned(), costs.to_text())),
                 parsed.value("prediction").map(|_| ("prediction".to_owned(), prediction.name().to_owned())),
+                parsed.value("shield").map(|h| ("shield".to_owned(), h.to_owned())),
             ]
             .into_iter()
             .flatten()
@@ -152,6 +158,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "wall_s": wall_s,
             "scales": costs.to_text(),
             "prediction": prediction.name(),
+            "shield_s": parsed.value("shield").and_then(|h| h.parse::<f64>().ok()),
             "rows": rows,
         });
         println!("{out}");
@@ -162,6 +169,9 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         }
         if parsed.value("prediction").is_some() {
             println!("prediction {}", prediction.name());
+        }
+        if let Some(horizon) = parsed.value("shield") {
+            println!("rl behind a lookahead shield over {horizon} s");
         }
         print!("{}", campaign::table(opponent, &rows));
         println!("wall time {wall_s:.1} s on {threads} threads");

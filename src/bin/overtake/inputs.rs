@@ -175,6 +175,22 @@ pub fn selector(
     Ok(std::sync::Arc::new(selector))
 }
 
+/// `selector` behind a lookahead shield when `--shield SECONDS` gave `horizon` (its text), as is
+/// otherwise; errors name the flag and the value.
+pub fn shielded(
+    selector: std::sync::Arc<dyn overtake::sim::WeightSelector>,
+    horizon: Option<&str>,
+    command: &str,
+) -> Result<std::sync::Arc<dyn overtake::sim::WeightSelector>, Failure> {
+    let Some(text) = horizon else { return Ok(selector) };
+    let horizon_s: f64 = text
+        .parse()
+        .map_err(|_| Failure::usage(format!("{command}: --shield `{text}` must be a number of seconds")))?;
+    let shield = overtake::sim::Shield::new(selector, horizon_s)
+        .map_err(|e| Failure::usage(format!("{command}: --shield `{text}`: {e}")))?;
+    Ok(std::sync::Arc::new(shield))
+}
+
 /// The trained policy in the checkpoint file `path` (default: the shipped one) as a weight
 /// selector; errors name the file.
 pub fn policy(

@@ -1,7 +1,8 @@
 //! `overtake run (--link TEXT | --scenario FILE | flags) [--track FILE] [--policy FILE]
-//! [--trace FILE.csv|.json] [--json]`: runs one scenario to its end and prints its metrics, link
-//! and digest; mode `rl` runs the trained policy of `--policy` (default: the shipped policy a
-//! page address names with `&policy=ID`, else the shipped one).
+//! [--shield SECONDS] [--trace FILE.csv|.json] [--json]`: runs one scenario to its end and prints
+//! its metrics, link and digest; mode `rl` runs the trained policy of `--policy` (default: the
+//! shipped policy a page address names with `&policy=ID`, else the shipped one), behind a
+//! lookahead shield over `--shield` seconds (default: the page address's `&shield=S`, else none).
 
 use std::path::Path;
 
@@ -14,7 +15,7 @@ use crate::inputs;
 const SPEC: Spec = Spec {
     options: &[
         "link", "scenario", "track", "trace", "mode", "weights", "opponent", "gap", "offset", "ego-s",
-        "ego-n", "seed", "distance", "policy",
+        "ego-n", "seed", "distance", "policy", "shield",
     ],
     flags: &["json", "no-respawn"],
 };
@@ -45,8 +46,11 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     }
     let setup = inputs::setup(&id, track, "run")?;
     let mut world = match (scenario.mode, parsed.value("policy")) {
-        (sim::Mode::Rl, _) => World::with_selector(setup, &scenario, rl_policy(&parsed)?),
+        (sim::Mode::Rl, _) => World::with_selector(setup, &scenario, shielded(&parsed, rl_policy(&parsed)?)?),
         (_, Some(_)) => return Err(Failure::usage("run: --policy is used only with mode rl")),
+        (_, None) if parsed.value("shield").is_some() => {
+            return Err(Failure::usage("run: --shield is used only with mode rl"));
+        }
         (_, None) => World::new(setup, &scenario),
     }
     .map_err(|e| Failure::usage(format!("run: {e}")))?;
@@ -112,6 +116,22 @@ fn rl_policy(parsed: &Parsed) -> Result<std::sync::Arc<dyn sim::WeightSelector>,
         )));
     };
     inputs::selector(&bytes, name, "run", "policy")
+}
+
+/// `policy` behind the shield of `--shield`, else of the page address's `&shield=S` (the page
+/// records the one it raced with), else as is.
+fn shielded(
+    parsed: &Parsed,
+    policy: std::sync::Arc<dyn sim::WeightSelector>,
+) -> Result<std::sync::Arc<dyn sim::WeightSelector>, Failure> {
+    match parsed.value("shield") {
+        Some(text) => inputs::shielded(policy, Some(text), "run"),
+        None => {
+            let from_link = parsed.value("link").and_then(|text| link::page_option(text, "shield"));
+            inputs::shielded(policy, from_link, "run")
+                .map_err(|e| Failure::usage(e.message.replace("--shield", "--link: option shield")))
+        }
+    }
 }
 
 /// The scenario from `--link`, `--scenario FILE` or the scenario flags (exactly one source).

@@ -1,0 +1,121 @@
+//! The lookahead shield (`sim::Shield`) on the shipped oval: a copy of the world played ahead
+//! holding a set foresees the run's own contact to the bit, the shield turns a choice that runs
+//! into the follower into the next set, and bad horizons are refused by value; natively and in
+//! Node.
+
+use std::sync::{Arc, Mutex};
+
+use overtake::planner::{PlannerConfig, WeightSet};
+use overtake::sim::campaign::{self, CampaignSpec};
+use overtake::sim::{Mode, OpponentKind, Setup, Shield, WeightSelector, World};
+use wasm_bindgen_test::wasm_bindgen_test;
+
+/// Takes CD, ranks NR next: CD runs into the follower in the oval scenario below.
+struct PreferCd;
+
+impl WeightSelector for PreferCd {
+    fn select(&self, _world: &World) -> (usize, WeightSet) {
+        (0, WeightSet::CD)
+    }
+
+    fn name(&self) -> &str {
+        "prefer-cd"
+    }
+
+    fn ranked(&self, _world: &World) -> Vec<(usize, WeightSet)> {
+        vec![(0, WeightSet::CD), (1, WeightSet::NR)]
+    }
+}
+
+/// [`PreferCd`] that, at each step from `from_s` on, records what holding CD for `ahead_s`
+/// foresees: (world time, foreseen collision time).
+struct Foresight {
+    from_s: f64,
+    ahead_s: f64,
+    seen: Mutex<Vec<(f64, Option<f64>)>>,
+}
+
+impl WeightSelector for Foresight {
+    fn select(&self, world: &World) -> (usize, WeightSet) {
+        let t = world.time_s();
+        if t >= self.from_s {
+            let foreseen = world.collision_holding(WeightSet::CD, t + self.ahead_s);
+            self.seen.lock().unwrap().push((t, foreseen));
+        }
+        (0, WeightSet::CD)
+    }
+
+    fn name(&self) -> &str {
+        "foresight"
+    }
+}
+
+fn oval() -> Arc<Setup> {
+    let track = overtake::track::shipped::shipped("oval").unwrap().unwrap();
+    Arc::new(Setup::new("oval", track, PlannerConfig::default()).unwrap())
+}
+
+/// Scenario 18 of the oval's 40-scenario follower campaign (seed 1), where CD runs into the
+/// raceline follower after 23.90 s.
+fn follower_scenario(setup: &Setup) -> overtake::sim::Scenario {
+    let spec = CampaignSpec {
+        scenarios: 40,
+        seed: 1,
+        opponent: OpponentKind::Raceline,
+        modes: vec![Mode::Rl],
+        threads: 1,
+    };
+    campaign::scenario(setup, &spec, Mode::Rl, 18)
+}
+
+fn run(setup: &Arc<Setup>, selector: Arc<dyn WeightSelector>) -> World {
+    let mut world = World::with_selector(Arc::clone(setup), &follower_scenario(setup), selector).unwrap();
+    world.run();
+    world
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn holding_a_set_foresees_the_runs_own_contact_to_the_bit() {
+    let setup = oval();
+    let plain = run(&setup, Arc::new(PreferCd));
+    let contact_s = plain.metrics.collision_time_s.expect("CD runs into the follower");
+    assert!((contact_s - 23.90).abs() < 0.01, "contact at {contact_s} s");
+    let foresight =
+        Arc::new(Foresight { from_s: contact_s - 3.0, ahead_s: 2.0, seen: Mutex::new(Vec::new()) });
+    let watched = run(&setup, foresight.clone());
+    assert_eq!(watched.digest(), plain.digest(), "looking ahead changed the run");
+    let seen = foresight.seen.lock().unwrap();
+    assert_eq!(seen.len(), 9, "steps from 3 s before the contact: {seen:?}");
+    for &(t, foreseen) in seen.iter() {
+        // Within 2 s of the contact the copy meets it at the same instant; before that, not yet.
+        let expected = (t + 2.0 > contact_s).then_some(contact_s);
+        assert_eq!(foreseen, expected, "at {t} s");
+    }
+    assert!(seen.iter().filter(|(_, f)| f.is_some()).count() >= 5);
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn the_shield_turns_a_choice_that_runs_into_the_car_into_the_next_set() {
+    let setup = oval();
+    let shield = Arc::new(Shield::new(Arc::new(PreferCd), 4.0).unwrap());
+    assert_eq!(shield.name(), "prefer-cd + shield 4 s");
+    let mut world = World::with_selector(Arc::clone(&setup), &follower_scenario(&setup), shield).unwrap();
+    let mut chosen = [0usize; 2];
+    while world.end.is_none() {
+        chosen[world.selection.unwrap()] += 1;
+        world.step();
+    }
+    assert!(!world.metrics.collision, "shielded run collided at {:?}", world.metrics.collision_time_s);
+    assert_eq!(world.metrics.overtake_times_s.len(), 1, "one pass: {:?}", world.metrics.overtake_times_s);
+    // NR only where CD would have run into the car: most steps keep the preferred set.
+    assert!(chosen[1] >= 1 && chosen[0] > 2 * chosen[1], "CD / NR steps: {chosen:?}");
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn a_horizon_outside_its_range_is_refused_by_value() {
+    for bad in [0.0, -1.0, f64::NAN, 10.5] {
+        let err = Shield::new(Arc::new(PreferCd), bad).err().expect("refused");
+        assert!(err.contains(&format!("{bad}")) && err.contains("(0, 10]"), "{err}");
+    }
+    assert_eq!(Shield::new(Arc::new(PreferCd), 10.0).unwrap().horizon_s(), 10.0);
+}
