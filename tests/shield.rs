@@ -109,7 +109,12 @@ fn the_shield_turns_a_choice_that_runs_into_the_car_into_the_next_set() {
     assert_eq!(world.metrics.overtake_times_s.len(), 1, "one pass: {:?}", world.metrics.overtake_times_s);
     // NR only where CD would have run into the car: most steps keep the preferred set.
     assert!(chosen[1] >= 1 && chosen[0] > 2 * chosen[1], "CD / NR steps: {chosen:?}");
+    // The same run natively and in Node.
+    assert_eq!(world.digest(), SHIELDED_DIGEST);
 }
+
+/// The digest of the shielded run above.
+const SHIELDED_DIGEST: &str = "6195e5afba95e79b";
 
 #[wasm_bindgen_test(unsupported = test)]
 fn a_horizon_outside_its_range_is_refused_by_value() {

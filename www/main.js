@@ -25,6 +25,8 @@ const SHIPPED_POLICIES = {
 };
 /** The shipped policy of mode RL (the page's default mode). */
 const POLICY_PATH = SHIPPED_POLICIES.shipped;
+/** The lookahead of the Shield box, s (the CLI's `--shield 4`, the horizon the README measured). */
+const SHIELD_S = 4;
 /** The id of the policy loaded as `name`: a shipped one's, else `local` (trained or uploaded). */
 const policyIdOf = (name) => Object.keys(SHIPPED_POLICIES).find((id) => SHIPPED_POLICIES[id] === name) ?? 'local';
 
@@ -163,6 +165,12 @@ async function start() {
   const policyPanel = setupPolicyPanel($('policy'));
   const rlOption = $('mode').querySelector('option[value="rl"]');
   const policyChoice = $('policy-choice');
+  const shieldBox = $('shield');
+  // The shield's horizon (s) on the wasm side and the box in step (0: off).
+  const setShield = (seconds) => {
+    sandbox.setShield(seconds);
+    shieldBox.checked = seconds > 0;
+  };
   const timeline = setupTimeline(sandbox, $, render, {
     pause: () => race?.setPlaying(false),
     playing: () => race?.playing() ?? false,
@@ -273,7 +281,7 @@ async function start() {
   // What a classroom link (`&hide=…`) hides: the controls a teacher wants left alone.
   const GROUPS = {
     track: ['#track-select', 'label[for=track-select]', 'label.file-button'],
-    mode: ['#mode', 'label[for=mode]', '#weights', '#policy-choice', 'label[for=policy-choice]'],
+    mode: ['#mode', 'label[for=mode]', '#weights', '#policy-choice', 'label[for=policy-choice]', '#shield-label'],
     compare: ['#compare', 'label[for=compare]'],
     scenario: ['#scenario-form'],
   };
@@ -300,6 +308,7 @@ async function start() {
     race,
     banner: { show: showError, clear: clearError },
     policyId: () => policyIdOf(sandbox.policyState()?.name),
+    setShield,
     useShippedPolicy,
     shippedPolicies: Object.keys(SHIPPED_POLICIES),
     compare: () => sandbox.compareMode(),
@@ -321,6 +330,13 @@ async function start() {
     },
   });
   for (const box of [showInfeasible, follow, showRaceline]) box.addEventListener('change', () => share.note());
+  // The shield box: on, mode RL's choices are checked SHIELD_S ahead (the race re-plans now).
+  shieldBox.addEventListener('change', () => {
+    setShield(shieldBox.checked ? SHIELD_S : 0);
+    showStatus();
+    render();
+    share.note();
+  });
   // Picking a shipped policy makes it mode RL's and races in RL; one that does not load is named
   // in the banner and the current policy stays.
   policyChoice.addEventListener('change', async () => {

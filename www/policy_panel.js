@@ -106,8 +106,14 @@ export function setupPolicyPanel(box) {
     body.hidden = library.length === 0;
     const probabilities = state?.probabilities ?? [];
     const selection = state?.selection ?? null;
-    chosenText.textContent =
-      !state?.active ? 'off (mode is not RL)' : selection === null ? '—' : (library[selection] ?? String(selection));
+    // With the shield on, a choice the policy did not rank first is the shield's.
+    const top = probabilities.reduce((best, p, i) => (p > probabilities[best] ? i : best), 0);
+    const overruled = state?.shield_s != null && selection !== null && probabilities.length > 0 && selection !== top;
+    chosenText.textContent = !state?.active
+      ? 'off (mode is not RL)'
+      : selection === null
+        ? '—'
+        : `${library[selection] ?? String(selection)}${overruled ? ' (shield: the policy ranked it lower)' : ''}`;
     bars.forEach(({ row, fill, value }, i) => {
       const p = probabilities[i];
       row.classList.toggle('chosen', i === selection);

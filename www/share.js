@@ -12,6 +12,8 @@ export const MAX_AT_STEPS = 20000;
 export const COMPARE_MODES = ['nr', 'ag', 'cd', 'rl'];
 /** The control groups a classroom link may hide (`&hide=mode,scenario`). */
 export const HIDEABLE = ['track', 'mode', 'compare', 'scenario'];
+/** Longest lookahead a link's `shield` option may ask for, s (the wasm side's limit too). */
+export const MAX_SHIELD_S = 10;
 /** The policy id a link records in mode RL: the shipped file, or one only this browser has. */
 const SHIPPED_POLICY = 'shipped';
 
@@ -24,7 +26,7 @@ export function splitPageLink(text) {
 
 /**
  * The page options in `text` (`follow=1&at=120`) as `{follow, infeasible, raceline, at,
- * compare, hide, policy}` (absent keys absent). Throws on an unknown key, a repeated one or a bad value, with a
+ * compare, hide, policy, shield}` (absent keys absent). Throws on an unknown key, a repeated one or a bad value, with a
  * message naming the option; `at` above the limit is clamped to it.
  */
 export function parseOptions(text) {
@@ -56,11 +58,17 @@ export function parseOptions(text) {
         throw new Error(`link option \`hide\`: \`${bad.slice(0, 24)}\` is not a control group (${HIDEABLE.join(', ')})`);
       }
       options.hide = [...new Set(groups)];
+    } else if (key === 'shield') {
+      const seconds = /^\d{1,2}(\.\d{1,3})?$/.test(value) ? Number(value) : NaN;
+      if (!(seconds > 0 && seconds <= MAX_SHIELD_S)) {
+        throw new Error(`link option \`shield\`: \`${shown}\` must be a lookahead in seconds, above 0 and at most ${MAX_SHIELD_S}`);
+      }
+      options.shield = seconds;
     } else if (key === 'policy') {
       if (!/^[a-z]{1,16}$/.test(value)) throw new Error(`link option \`policy\`: \`${shown}\` is not a policy id`);
       options.policy = value;
     } else {
-      throw new Error(`link option \`${key.slice(0, 24)}\` is unknown (known: ${[...TOGGLES, 'at', 'compare', 'hide', 'policy'].join(', ')})`);
+      throw new Error(`link option \`${key.slice(0, 24)}\` is unknown (known: ${[...TOGGLES, 'at', 'compare', 'hide', 'policy', 'shield'].join(', ')})`);
     }
   }
   return options;
@@ -74,7 +82,8 @@ const withoutMode = (link) => link.replace(/;mode=[^;]*/, '');
  * decoder), `tracks` (the index entries), `selectTrack(file)`, `view` (`{follow, infeasible,
  * raceline, hidden}` getters and `set(options)`), `controls` (`showMode(name)`), `race` (the race
  * controls), `compare()` / `setCompare(name)` (the ghost's mode, '' off), `policyId()`,
- * `shippedPolicies` (their ids), `useShippedPolicy(id)` (→ `{ok, error}`) and `banner`
+ * `shippedPolicies` (their ids), `useShippedPolicy(id)` (→ `{ok, error}`), `setShield(seconds)`
+ * (0: off) and `banner`
  * (`{show, clear}`). Returns `{open(text), address(at), note()}`: `note()` after every step or
  * rebuild keeps the address in step with the race.
  */
@@ -98,7 +107,9 @@ export function setupShare(page) {
     if (COMPARE_MODES.includes(ghost)) parts.push(`compare=${ghost}`);
     const hidden = v.hidden();
     if (hidden.length > 0) parts.push(`hide=${hidden.join(',')}`);
-    if (sandbox.policyState()?.active) parts.push(`policy=${page.policyId()}`);
+    const rl = sandbox.policyState();
+    if (rl?.active) parts.push(`policy=${page.policyId()}`);
+    if (rl?.active && rl.shield_s != null) parts.push(`shield=${rl.shield_s}`);
     if (at !== null) parts.push(`at=${at}`);
     return `#${parts.join('&')}`;
   };
@@ -136,6 +147,8 @@ export function setupShare(page) {
         const loaded = await page.useShippedPolicy(options.policy);
         if (!loaded.ok) throw new Error(`link option \`policy\`: \`${options.policy}\` did not load: ${loaded.error}`);
       }
+      // The shield is part of the replay: a link without one races without it.
+      page.setShield(options.shield ?? 0);
       const mode = sandbox.openLink(link);
       page.controls.showMode(mode);
       page.view.set(options);
@@ -157,7 +170,9 @@ export function setupShare(page) {
    * count as no: they are reported when the scenario changes). */
   const namesOtherPolicy = (text) => {
     try {
-      return isOtherShippedPolicy(parseOptions(text).policy);
+      const options = parseOptions(text);
+      const shield = sandbox.policyState()?.shield_s ?? undefined;
+      return isOtherShippedPolicy(options.policy) || options.shield !== shield;
     } catch {
       return false;
     }

@@ -41,9 +41,7 @@ impl Shield {
     /// `inner` shielded over `horizon_s` (s, in (0, [`MAX_HORIZON_S`]]); an error names the
     /// value otherwise.
     pub fn new(inner: Arc<dyn WeightSelector>, horizon_s: f64) -> Result<Shield, String> {
-        if !(horizon_s > 0.0 && horizon_s <= MAX_HORIZON_S) {
-            return Err(format!("shield horizon {horizon_s} s must be in (0, {MAX_HORIZON_S}]"));
-        }
+        check_horizon(horizon_s)?;
         let name = format!("{} + shield {horizon_s} s", inner.name());
         Ok(Shield { inner, horizon_s, name })
     }
@@ -51,6 +49,15 @@ impl Shield {
     /// The horizon the shield looks over, s.
     pub fn horizon_s(&self) -> f64 {
         self.horizon_s
+    }
+}
+
+/// Checks a shield horizon (s): in (0, [`MAX_HORIZON_S`]], else an error naming the value.
+pub fn check_horizon(horizon_s: f64) -> Result<(), String> {
+    if horizon_s > 0.0 && horizon_s <= MAX_HORIZON_S {
+        Ok(())
+    } else {
+        Err(format!("shield horizon {horizon_s} s must be in (0, {MAX_HORIZON_S}]"))
     }
 }
 

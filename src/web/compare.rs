@@ -10,11 +10,11 @@ use std::sync::Arc;
 use wasm_bindgen::prelude::*;
 
 use super::Sandbox;
+use super::policy::RlChoice;
 use super::race::{Race, metrics_json, to_js};
 use crate::history::drawn_state;
 use crate::planner::WeightSet;
-use crate::rl::PolicySelector;
-use crate::sim::{Mode, WeightSelector, World};
+use crate::sim::{Mode, World};
 
 /// The comparison ego's world.
 pub struct Ghost {
@@ -26,14 +26,12 @@ pub struct Ghost {
 
 impl Ghost {
     /// The race's scenario in `mode` (rl needs `policy`), stepped to the race's step.
-    pub fn beside(race: &Race, mode: Mode, policy: Option<&Arc<PolicySelector>>) -> Result<Ghost, String> {
+    pub fn beside(race: &Race, mode: Mode, policy: Option<&RlChoice>) -> Result<Ghost, String> {
         let mut scenario = race.scenario.clone();
         scenario.mode = mode;
         let setup = Arc::clone(race.world.setup());
         let mut world = match (mode, policy) {
-            (Mode::Rl, Some(p)) => {
-                World::with_selector(setup, &scenario, Arc::clone(p) as Arc<dyn WeightSelector>)?
-            }
+            (Mode::Rl, Some(p)) => World::with_selector(setup, &scenario, p.selector())?,
             (Mode::Rl, None) => return Err("compare: mode rl needs a loaded policy".to_owned()),
             _ => World::new(setup, &scenario)?,
         };
@@ -77,7 +75,7 @@ impl Sandbox {
             JsError::new(&format!("compare: mode `{name}` must be nr, ag, cd, rl or custom"))
         })?;
         let race = self.race_or_error()?;
-        let ghost = Ghost::beside(race, mode, self.policy.as_ref()).map_err(|e| JsError::new(&e))?;
+        let ghost = Ghost::beside(race, mode, self.rl_choice().as_ref()).map_err(|e| JsError::new(&e))?;
         self.compare = Some(mode);
         if let Some(race) = self.race_mut() {
             race.ghost = Some(ghost);
@@ -117,6 +115,6 @@ impl Sandbox {
     /// Gives a new race the ghost of the current comparison (dropped if it cannot be built, e.g.
     /// mode rl once no policy is loaded).
     pub(super) fn attach_ghost(&self, race: &mut Race) {
-        race.ghost = self.compare.and_then(|mode| Ghost::beside(race, mode, self.policy.as_ref()).ok());
+        race.ghost = self.compare.and_then(|mode| Ghost::beside(race, mode, self.rl_choice().as_ref()).ok());
     }
 }

@@ -25,7 +25,7 @@ impl Sandbox {
     #[wasm_bindgen(js_name = setMode)]
     pub fn set_mode(&mut self, name: &str) -> Result<(), JsError> {
         if name == "rl" {
-            let policy = self.policy.clone().ok_or_else(|| JsError::new("mode rl: no policy is loaded"))?;
+            let policy = self.rl_choice().ok_or_else(|| JsError::new("mode rl: no policy is loaded"))?;
             self.rl = true;
             if let Some(race) = self.race_mut() {
                 race.set_policy(policy);

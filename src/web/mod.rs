@@ -86,6 +86,8 @@ pub struct Sandbox {
     weights: WeightSet,
     /// The policy of mode rl, once loaded.
     policy: Option<Arc<PolicySelector>>,
+    /// The lookahead shield's horizon over mode rl's policy, s, when on (kept across races).
+    shield_s: Option<f64>,
     /// The ego is in mode rl (kept across track changes; needs `policy`).
     rl: bool,
     /// The mode of the comparison ghost, when Compare is on (kept across races and tracks).
@@ -119,6 +121,7 @@ impl Sandbox {
             follow: true,
             weights: WeightSet::NR,
             policy: None,
+            shield_s: None,
             rl: false,
             compare: None,
             camera: Camera::default(),
@@ -139,8 +142,7 @@ impl Sandbox {
             Setup::new(&shipped::id_from_path(file), track.clone(), PlannerConfig::default()).map(Arc::new);
         let raceline = setup.as_ref().map(|s| raceline_view(&track, &self.vehicle, s.ego_reference.line()));
         // Race::new keeps the policy only in mode rl.
-        let (mode, policy) =
-            (if self.rl { Mode::Rl } else { race::mode_of(self.weights) }, self.policy.clone());
+        let (mode, policy) = (if self.rl { Mode::Rl } else { race::mode_of(self.weights) }, self.rl_choice());
         let mut race = match &setup {
             Ok(setup) => Some(Race::paper(Arc::clone(setup), mode, policy).map_err(|e| JsError::new(&e))?),
             Err(_) => None,

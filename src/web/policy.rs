@@ -12,10 +12,30 @@ use wasm_bindgen::prelude::*;
 use super::Sandbox;
 use super::race::to_js;
 use crate::rl::PolicySelector;
-use crate::sim::World;
+use crate::sim::{Shield, WeightSelector, World, shield};
 
 /// A step's entry in [`PolicyTrace::chosen`] when the ego did not plan in mode rl.
 pub const NOT_SELECTED: i32 = -1;
+
+/// The page's mode-rl selector: the loaded policy, behind the lookahead shield when it is on.
+#[derive(Clone, Debug)]
+pub struct RlChoice {
+    /// The policy (its probabilities are what the panel shows).
+    pub policy: Arc<PolicySelector>,
+    /// The shield's horizon, s, when on (checked by [`shield::check_horizon`]).
+    pub shield_s: Option<f64>,
+}
+
+impl RlChoice {
+    /// The selector the world runs: the policy, shielded over `shield_s` when set.
+    pub fn selector(&self) -> Arc<dyn WeightSelector> {
+        let inner = Arc::clone(&self.policy) as Arc<dyn WeightSelector>;
+        match self.shield_s.map(|h| Shield::new(Arc::clone(&inner), h)) {
+            Some(Ok(shielded)) => Arc::new(shielded),
+            _ => inner,
+        }
+    }
+}
 
 /// What the policy chose over a race.
 #[derive(Clone, Debug, Default)]
@@ -58,19 +78,45 @@ impl Sandbox {
         let policy = Arc::new(
             PolicySelector::from_bytes(bytes, name).map_err(|e| JsError::new(&format!("{name}: {e}")))?,
         );
-        self.policy = Some(Arc::clone(&policy));
-        if self.rl
-            && let Some(race) = self.race_mut()
-        {
-            race.set_policy(policy);
-        }
+        self.policy = Some(policy);
+        self.rechoose_rl();
         Ok(())
     }
 
-    /// `{name, library, active, selection, probabilities}`: the loaded policy's file name and
-    /// set names (`name` "" and `library` empty without one), whether the ego is in mode rl,
-    /// the library index of the current step's set (null outside mode rl) and the action
-    /// probabilities at this step (library order; empty outside mode rl).
+    /// Puts mode rl's policy behind the lookahead shield over `seconds` (s, in (0, 10]), or
+    /// takes it away with 0; a race in mode rl re-plans its current step with it. A bad value
+    /// is an error naming it, and nothing changes.
+    #[wasm_bindgen(js_name = setShield)]
+    pub fn set_shield(&mut self, seconds: f64) -> Result<(), JsError> {
+        if seconds == 0.0 {
+            self.shield_s = None;
+        } else {
+            shield::check_horizon(seconds).map_err(|e| JsError::new(&e))?;
+            self.shield_s = Some(seconds);
+        }
+        self.rechoose_rl();
+        Ok(())
+    }
+
+    /// The policy and shield of mode rl, once a policy is loaded.
+    pub(super) fn rl_choice(&self) -> Option<RlChoice> {
+        self.policy.as_ref().map(|p| RlChoice { policy: Arc::clone(p), shield_s: self.shield_s })
+    }
+
+    /// Hands a race in mode rl the current policy and shield (re-planning its step).
+    fn rechoose_rl(&mut self) {
+        if let (true, Some(choice)) = (self.rl, self.rl_choice())
+            && let Some(race) = self.race_mut()
+        {
+            race.set_policy(choice);
+        }
+    }
+
+    /// `{name, library, active, selection, probabilities, shield_s}`: the loaded policy's file
+    /// name and set names (`name` "" and `library` empty without one), whether the ego is in
+    /// mode rl, the library index of the current step's set (null outside mode rl), the action
+    /// probabilities at this step (library order; empty outside mode rl) and the shield's
+    /// horizon in s (null when off; with it on, the set may not be the most probable one).
     #[wasm_bindgen(js_name = policyState)]
     pub fn policy_state(&self) -> JsValue {
         let policy = self.policy.as_deref();
@@ -81,6 +127,7 @@ impl Sandbox {
             "active": self.rl,
             "selection": race.and_then(|r| r.world.selection),
             "probabilities": race.map_or(&[][..], |r| &r.policy_trace.probabilities[..]),
+            "shield_s": self.shield_s,
         }))
     }
 
@@ -122,8 +169,11 @@ mod tests {
         let scenario = Scenario::paper("oval", OpponentKind::Reactive, Mode::Rl);
         let err = Race::new(Arc::clone(&setup), scenario.clone(), None).err().unwrap();
         assert!(err.contains("no policy"), "{err}");
-        let policy = Arc::new(PolicySelector::from_bytes(SHIPPED, "shipped").unwrap());
-        let mut race = Race::new(setup, scenario, Some(Arc::clone(&policy))).unwrap();
+        let policy = RlChoice {
+            policy: Arc::new(PolicySelector::from_bytes(SHIPPED, "shipped").unwrap()),
+            shield_s: None,
+        };
+        let mut race = Race::new(setup, scenario, Some(policy.clone())).unwrap();
         assert_argmax(&race);
         for _ in 0..3 {
             race.step();
@@ -141,6 +191,15 @@ mod tests {
         assert_eq!(race.scenario.mode, Mode::Rl);
         assert_eq!(race.policy_trace.chosen.len(), 4);
         assert_argmax(&race);
+    }
+
+    #[wasm_bindgen_test]
+    fn the_rl_choice_runs_the_policy_behind_the_shield_only_when_it_is_on() {
+        let policy = Arc::new(PolicySelector::from_bytes(SHIPPED, "shipped").unwrap());
+        let bare = RlChoice { policy: Arc::clone(&policy), shield_s: None };
+        assert_eq!(bare.selector().name(), "shipped");
+        let shielded = RlChoice { policy, shield_s: Some(4.0) };
+        assert_eq!(shielded.selector().name(), "shipped + shield 4 s");
     }
 
     #[wasm_bindgen_test]

@@ -13,12 +13,11 @@ use serde_json::json;
 use wasm_bindgen::prelude::*;
 
 use super::compare::Ghost;
-use super::policy::PolicyTrace;
+use super::policy::{PolicyTrace, RlChoice};
 use super::{Sandbox, render_race};
 use crate::history::{self, Frame, History};
 use crate::planner::{FrenetState, WeightSet};
-use crate::rl::PolicySelector;
-use crate::sim::{Car, Mode, OpponentKind, OpponentStart, Scenario, Setup, WeightSelector, World, link};
+use crate::sim::{Car, Mode, OpponentKind, OpponentStart, Scenario, Setup, World, link};
 
 /// The world on the current track and the scenario it was built from.
 pub struct Race {
@@ -26,8 +25,8 @@ pub struct Race {
     pub scenario: Scenario,
     /// The running world.
     pub world: World,
-    /// The policy selecting the ego's weights while the scenario's mode is rl.
-    policy: Option<Arc<PolicySelector>>,
+    /// The policy (and shield) selecting the ego's weights while the scenario's mode is rl.
+    policy: Option<RlChoice>,
     /// What the policy chose at each step, and its probabilities now.
     pub policy_trace: PolicyTrace,
     /// Every step so far, as drawn, and the step on show.
@@ -40,18 +39,14 @@ impl Race {
     /// The race of `scenario` on `setup`, with `policy` selecting the ego's weights when the
     /// mode is rl (ignored otherwise); the error names the scenario field at fault, or says
     /// that mode rl has no policy.
-    pub fn new(
-        setup: Arc<Setup>,
-        scenario: Scenario,
-        policy: Option<Arc<PolicySelector>>,
-    ) -> Result<Race, String> {
+    pub fn new(setup: Arc<Setup>, scenario: Scenario, policy: Option<RlChoice>) -> Result<Race, String> {
         let policy = match (scenario.mode, policy) {
             (Mode::Rl, Some(p)) => Some(p),
             (Mode::Rl, None) => return Err("mode rl: no policy is loaded".to_owned()),
             _ => None,
         };
         let mut world = match &policy {
-            Some(p) => World::with_selector(setup, &scenario, Arc::clone(p) as Arc<dyn WeightSelector>)?,
+            Some(p) => World::with_selector(setup, &scenario, p.selector())?,
             None => World::new(setup, &scenario)?,
         };
         // For the trace export (a lap is about 450 steps of one row per car: ~100 kB).
@@ -72,7 +67,7 @@ impl Race {
 
     /// The default race on `setup`: the paper's scenario (ego at s = 0, one reactive opponent
     /// 60 m ahead on the raceline, respawn on) with the ego in `mode` (rl needs `policy`).
-    pub fn paper(setup: Arc<Setup>, mode: Mode, policy: Option<Arc<PolicySelector>>) -> Result<Race, String> {
+    pub fn paper(setup: Arc<Setup>, mode: Mode, policy: Option<RlChoice>) -> Result<Race, String> {
         let scenario = Scenario::paper(&setup.track_id, OpponentKind::Reactive, mode);
         Race::new(setup, scenario, policy)
     }
@@ -88,16 +83,16 @@ impl Race {
 
     /// Hands the ego's weights to `policy` now (re-planning its current step) and for later
     /// resets (mode rl).
-    pub fn set_policy(&mut self, policy: Arc<PolicySelector>) {
+    pub fn set_policy(&mut self, policy: RlChoice) {
         self.scenario.mode = Mode::Rl;
-        self.world.set_selector(Some(Arc::clone(&policy) as Arc<dyn WeightSelector>));
+        self.world.set_selector(Some(policy.selector()));
         self.policy = Some(policy);
         self.record_selection();
     }
 
     /// Records the current step (after a step or a re-plan; the view goes live).
     fn record_selection(&mut self) {
-        self.policy_trace.record(&self.world, self.policy.as_deref());
+        self.policy_trace.record(&self.world, self.policy.as_ref().map(|c| &*c.policy));
         self.history.record(&self.world);
     }
 

@@ -41,8 +41,8 @@ impl Sandbox {
         }
         let setup = Arc::clone(race.world.setup());
         let mode = scenario.mode;
-        let new = Race::new(setup, scenario, self.policy.clone())
-            .map_err(|e| JsError::new(&format!("link: {e}")))?;
+        let new =
+            Race::new(setup, scenario, self.rl_choice()).map_err(|e| JsError::new(&format!("link: {e}")))?;
         match mode {
             Mode::Rl => self.rl = true,
             other => {

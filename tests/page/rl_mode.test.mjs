@@ -220,3 +220,42 @@ test('loading bad policy bytes while racing in RL keeps the loaded policy, the m
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test('the shield box: named in the address, a link replays behind it as the CLI does, and a bad one is refused', async () => {
+  // Scenario 10 of Braking Park's 40-scenario follower campaign (seed 1), cut to 800 m: E runs
+  // into the follower at 13.4 s; behind the shield it passes it.
+  const scenario = 'v1.t=braking_park;seed=622640357357212692;ego=1136.6270762899526,0,27.190636561975673;' +
+    'mode=rl;opp=raceline,43.38473544129769,0.05173290347619908,-;respawn=1;dist=800';
+  const { page, errors } = await openPage(env.context, `${env.url}#${scenario}&shield=4`);
+  await page.waitForFunction(() => window.overtake.policy().shield_s === 4);
+  assert.equal(await page.isChecked('#shield'), true, 'the link turns the box on');
+  const shielded = await page.evaluate(() => window.overtake.runToEnd());
+  assert.deepEqual([shielded.collision, shielded.overtakes], [false, 1], 'behind the shield E passes');
+  const cli = (args) => JSON.parse(execFileSync(BIN, ['run', ...args, '--json'], { cwd: ROOT, encoding: 'utf8' }));
+  const address = await page.evaluate(() => location.href);
+  assert.match(address, /&shield=4/);
+  assert.equal(shielded.digest, cli(['--link', address]).digest, 'page and CLI digests differ behind the shield');
+  assert.equal(shielded.digest, cli(['--link', scenario, '--shield', '4']).digest);
+  // Off: the choice is the policy's argmax again, and the address no longer names a shield.
+  await page.evaluate(() => window.overtake.reset());
+  await page.uncheck('#shield');
+  await page.waitForFunction(() => !location.hash.includes('shield='));
+  assert.equal((await policy(page)).shield_s, null);
+  await assertShownChoice(page);
+  const bare = await page.evaluate(() => window.overtake.runToEnd());
+  assert.equal(bare.collision, true, 'without it E runs into the follower');
+  assert.equal(bare.digest, cli(['--link', scenario]).digest);
+  // On again, by the box: the same race as the link's.
+  await page.evaluate(() => window.overtake.reset());
+  await page.check('#shield');
+  await page.waitForFunction(() => location.hash.includes('&shield=4'));
+  assert.equal((await page.evaluate(() => window.overtake.runToEnd())).digest, shielded.digest);
+  // A bad lookahead is named in the banner and the race stays.
+  const before = await page.evaluate(() => window.overtake.state());
+  await page.evaluate((hash) => { location.hash = hash; }, `#${scenario.replace('dist=800', 'dist=700')}&shield=99`);
+  await page.waitForSelector('#error:not([hidden])');
+  assert.match(await page.textContent('#error'), /link option `shield`: `99` must be a lookahead in seconds, above 0 and at most 10/);
+  assert.deepEqual(await page.evaluate(() => window.overtake.state()), before, 'the race is untouched');
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -33,6 +33,11 @@ test('page options parse strictly, name what is wrong and clamp the time cursor'
   assert.throws(() => parseOptions('compare=custom'), /link option `compare`: `custom` must be one of nr, ag, cd, rl/);
   assert.throws(() => parseOptions('at=1&at=2'), /`at` is given twice/);
   assert.throws(() => parseOptions('policy=<b>'), /`policy`: `<b>` is not a policy id/);
+  assert.equal(parseOptions('shield=4').shield, 4);
+  assert.equal(parseOptions('shield=2.5').shield, 2.5);
+  for (const bad of ['0', '-1', '11', 'soon', '1e1', '']) {
+    assert.throws(() => parseOptions(`shield=${bad}`), new RegExp(`link option \`shield\`: \`${bad}\` must be a lookahead in seconds`));
+  }
 });
 
 test('a copied link replays the same race in a fresh page and natively', async () => {
