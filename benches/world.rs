@@ -1,7 +1,8 @@
 //! One World step (0.35 s) with two planning cars: the ego (NR) 30 m behind a reactive
 //! opponent on the shipped Yas Marina layout, as simulations run it (the default `response`
 //! prediction, and `current-plan` beside it) and with the ego's whole fan worked out as the page
-//! runs it; plus a single planning cycle in the same run as the baseline. Native only.
+//! runs it; mode rl with the shipped policy, bare and behind the 4 s lookahead shield; plus a
+//! single planning cycle in the same run as the baseline. Native only.
 
 #[cfg(not(target_arch = "wasm32"))]
 mod bench {
@@ -9,7 +10,10 @@ mod bench {
 
     use criterion::{BatchSize, Criterion};
     use overtake::planner::{self, PlannerConfig, WeightSet, fixture};
-    use overtake::sim::{Mode, OpponentKind, OpponentStart, PredictionKind, Scenario, Setup, World};
+    use overtake::rl::PolicySelector;
+    use overtake::sim::{
+        Mode, OpponentKind, OpponentStart, PredictionKind, Scenario, Setup, Shield, WeightSelector, World,
+    };
     use overtake::track::shipped;
 
     pub fn world_step(c: &mut Criterion) {
@@ -60,6 +64,26 @@ mod bench {
                 BatchSize::SmallInput,
             )
         });
+        // Mode rl: the shipped policy picks the set each step; behind the shield every step
+        // near the car also plays the race 4 s ahead (11-12 steps) for each set it checks.
+        let policy: Arc<dyn WeightSelector> = Arc::new(
+            PolicySelector::from_bytes(include_bytes!("../www/policies/overtake-rl.safetensors"), "E")
+                .unwrap(),
+        );
+        let shield: Arc<dyn WeightSelector> = Arc::new(Shield::new(Arc::clone(&policy), 4.0).unwrap());
+        let mut rl_scenario = scenario.clone();
+        rl_scenario.mode = Mode::Rl;
+        for (name, selector) in
+            [("world step, mode rl", policy), ("world step, mode rl behind the 4 s shield", shield)]
+        {
+            let mut warm_rl = World::with_selector(Arc::clone(&setup), &rl_scenario, selector).unwrap();
+            for _ in 0..10 {
+                warm_rl.step();
+            }
+            c.bench_function(name, |b| {
+                b.iter_batched(|| warm_rl.clone(), |mut w| w.step(), BatchSize::SmallInput)
+            });
+        }
         let (ego, prediction) =
             fixture::one_opponent_ahead(&setup.ego_reference, &setup.ego_vehicle, &setup.config);
         let name = format!("baseline: one planning cycle, {} candidates", setup.config.candidates());
