@@ -2,9 +2,9 @@
 //! choice near an opponent, the shield plays the world forward with the ego holding that set,
 //! and takes the next preferred set instead if the choice runs into a car within the horizon.
 //!
-//! Every contact the RL selector has left (the README's "Where the RL contacts come from") is
-//! a selection error that holding one set of the library avoids from 0.7–4.9 s before, so a
-//! check of each choice against the next seconds catches what the policy's one-step view
+//! Every contact the shipped RL selector has left is a selection error that holding one set of
+//! the library avoids from 0.7–4.9 s before (the README's "A lookahead shield over the policy"),
+//! so a check of each choice against the next seconds catches what the policy's one-step view
 //! misses. Its model of the other cars is the simulator's own: the one the `response`
 //! prediction already plans a reactive car's answer with, played on for the whole horizon.
 
