@@ -11,6 +11,7 @@ mod bench {
     use criterion::{BatchSize, Criterion};
     use overtake::planner::{self, PlannerConfig, WeightSet, fixture};
     use overtake::rl::PolicySelector;
+    use overtake::sim::shield::DEFAULT_HORIZON_S;
     use overtake::sim::{
         Mode, OpponentKind, OpponentStart, PredictionKind, Scenario, Setup, Shield, WeightSelector, World,
     };
@@ -70,7 +71,8 @@ mod bench {
             PolicySelector::from_bytes(include_bytes!("../www/policies/overtake-rl.safetensors"), "E")
                 .unwrap(),
         );
-        let shield: Arc<dyn WeightSelector> = Arc::new(Shield::new(Arc::clone(&policy), 4.0).unwrap());
+        let shield: Arc<dyn WeightSelector> =
+            Arc::new(Shield::new(Arc::clone(&policy), DEFAULT_HORIZON_S).unwrap());
         let mut rl_scenario = scenario.clone();
         rl_scenario.mode = Mode::Rl;
         for (name, selector) in

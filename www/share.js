@@ -166,9 +166,10 @@ export function setupShare(page) {
     return sandbox.raceState();
   };
 
-  /** Whether option text `text` names a shipped policy other than the loaded one (bad options
-   * count as no: they are reported when the scenario changes). */
-  const namesOtherPolicy = (text) => {
+  /** Whether option text `text` changes how the race runs: a shipped policy other than the
+   * loaded one, or another shield (bad options count as no: they are reported when the scenario
+   * changes). */
+  const changesRace = (text) => {
     try {
       const options = parseOptions(text);
       const shield = sandbox.policyState()?.shield_s ?? undefined;
@@ -178,11 +179,11 @@ export function setupShare(page) {
     }
   };
 
-  // The same race's address with only the view changed is not reopened; a new scenario, or a
-  // shipped policy other than the loaded one, is.
+  // The same race's address with only the view changed is not reopened; a new scenario, a
+  // shipped policy other than the loaded one, or another shield, is.
   const reopen = async () => {
     const [link, optionText] = splitPageLink(location.hash);
-    if (!link || (link === sandbox.scenarioLink() && !namesOtherPolicy(optionText))) return;
+    if (!link || (link === sandbox.scenarioLink() && !changesRace(optionText))) return;
     try {
       await open(location.hash);
       banner.clear();

@@ -4,6 +4,7 @@
 use super::ObsSpec;
 use super::checkpoint::Checkpoint;
 use super::observation::{RACE_SPECS, observe_as, race_spec};
+use super::policy::argmax;
 use super::race_env::Action;
 use super::{Policy, RlError};
 use crate::planner::WeightSet;
@@ -78,12 +79,13 @@ impl WeightSelector for PolicySelector {
         &self.name
     }
 
-    /// The greedy choice, then the other sets by falling probability (ties in library order).
+    /// The greedy choice, then the other sets by falling probability (ties in library order),
+    /// from one forward pass: the logits rank as the probabilities do.
     fn ranked(&self, world: &World) -> Vec<(usize, WeightSet)> {
-        let probabilities = self.probabilities(world);
-        let first = self.select(world).0;
+        let logits = self.policy.logits(&observe_as(world, &self.spec));
+        let first = argmax(&logits).min(self.library.len() - 1);
         let mut order: Vec<usize> = (0..self.library.len()).filter(|&i| i != first).collect();
-        order.sort_by(|&a, &b| probabilities[b].total_cmp(&probabilities[a]));
+        order.sort_by(|&a, &b| logits[b].total_cmp(&logits[a]));
         std::iter::once(first).chain(order).map(|i| (i, self.library[i].weights)).collect()
     }
 }

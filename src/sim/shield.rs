@@ -77,10 +77,10 @@ impl WeightSelector for Shield {
     /// the horizon: then the first set of the inner ranking that runs clear, or, when none
     /// does, the one whose contact comes latest (the earlier ranked on a tie).
     fn select(&self, world: &World) -> (usize, WeightSet) {
-        let ranked = self.inner.ranked(world);
         if !opponent_near(world) {
-            return ranked[0];
+            return self.inner.select(world);
         }
+        let ranked = self.inner.ranked(world);
         let until_s = world.time_s() + self.horizon_s;
         let mut latest: Option<((usize, WeightSet), f64)> = None;
         for &(index, weights) in &ranked {
@@ -95,11 +95,5 @@ impl WeightSelector for Shield {
 
     fn name(&self) -> &str {
         &self.name
-    }
-
-    fn ranked(&self, world: &World) -> Vec<(usize, WeightSet)> {
-        let first = self.select(world);
-        let rest = self.inner.ranked(world).into_iter().filter(|&(i, _)| i != first.0);
-        std::iter::once(first).chain(rest).collect()
     }
 }

@@ -509,14 +509,20 @@ impl World {
     /// Plans every planning car from the current states (all see the same snapshot); a
     /// selector first picks the ego's weights, and a driven world leaves the ego to its caller.
     fn replan_all(&mut self) {
-        let predictions: Vec<Vec<Prediction>> = (1..self.cars.len())
-            .map(|i| if self.cars[i].reactive() { self.predictions_for(i) } else { Vec::new() })
-            .collect();
+        let predictions = self.opponent_predictions();
         if let Some((index, weights)) = self.selector.as_ref().map(|s| s.select(self)) {
             self.selection = Some(index);
             self.cars[0].weights = weights;
         }
         self.plan_selected(&predictions);
+    }
+
+    /// What each opponent plans against, from the step's snapshot (nothing for a follower,
+    /// which ignores the others).
+    fn opponent_predictions(&self) -> Vec<Vec<Prediction>> {
+        (1..self.cars.len())
+            .map(|i| if self.cars[i].reactive() { self.predictions_for(i) } else { Vec::new() })
+            .collect()
     }
 
     /// The rest of [`World::replan_all`] once the ego's weights are chosen: the opponents plan
@@ -546,9 +552,7 @@ impl World {
         world.trace = None;
         world.ego_detail = Detail::Choice;
         world.cars[0].weights = weights;
-        let predictions: Vec<Vec<Prediction>> = (1..world.cars.len())
-            .map(|i| if world.cars[i].reactive() { world.predictions_for(i) } else { Vec::new() })
-            .collect();
+        let predictions = world.opponent_predictions();
         world.plan_selected(&predictions);
         while world.end.is_none() && world.time_s() < until_s - 1e-9 {
             world.step();

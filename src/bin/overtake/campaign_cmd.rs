@@ -73,6 +73,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         modes,
         threads,
     };
+    let shield_s = inputs::shield_horizon(parsed.value("shield"), "--shield", "campaign")?;
     let started = Instant::now();
     // The policy before the track: a bad checkpoint fails before the raceline is optimised.
     let (selector, policy_hash) =
@@ -80,12 +81,9 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             (path, true) => {
                 let (bytes, name) = inputs::policy_bytes(path, "campaign")?;
                 let selector = inputs::selector(&bytes, name, "campaign", "policy")?;
-                (
-                    Some(inputs::shielded(selector, parsed.value("shield"), "campaign")?),
-                    Some(inputs::hash_bytes(&bytes)),
-                )
+                (Some(inputs::shielded(selector, shield_s)?), Some(inputs::hash_bytes(&bytes)))
             }
-            (_, false) if parsed.value("shield").is_some() => {
+            (_, false) if shield_s.is_some() => {
                 return Err(Failure::usage("campaign: --shield is used only with mode rl in --modes"));
             }
             (Some(_), false) => {
@@ -120,7 +118,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             options: [
                 parsed.value("scales").map(|_| ("scales".to_owned(), costs.to_text())),
                 parsed.value("prediction").map(|_| ("prediction".to_owned(), prediction.name().to_owned())),
-                parsed.value("shield").map(|h| ("shield".to_owned(), h.to_owned())),
+                shield_s.map(|h| ("shield".to_owned(), h.to_string())),
             ]
             .into_iter()
             .flatten()
@@ -158,7 +156,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "wall_s": wall_s,
             "scales": costs.to_text(),
             "prediction": prediction.name(),
-            "shield_s": parsed.value("shield").and_then(|h| h.parse::<f64>().ok()),
+            "shield_s": shield_s,
             "rows": rows,
         });
         println!("{out}");
@@ -170,7 +168,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         if parsed.value("prediction").is_some() {
             println!("prediction {}", prediction.name());
         }
-        if let Some(horizon) = parsed.value("shield") {
+        if let Some(horizon) = shield_s {
             println!("rl behind a lookahead shield over {horizon} s");
         }
         print!("{}", campaign::table(opponent, &rows));

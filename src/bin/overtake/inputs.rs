@@ -175,20 +175,27 @@ pub fn selector(
     Ok(std::sync::Arc::new(selector))
 }
 
-/// `selector` behind a lookahead shield when `--shield SECONDS` gave `horizon` (its text), as is
-/// otherwise; errors name the flag and the value.
-pub fn shielded(
-    selector: std::sync::Arc<dyn overtake::sim::WeightSelector>,
-    horizon: Option<&str>,
-    command: &str,
-) -> Result<std::sync::Arc<dyn overtake::sim::WeightSelector>, Failure> {
-    let Some(text) = horizon else { return Ok(selector) };
+/// The shield horizon (s) that `text` gives, if any; `source` names where it came from in
+/// errors (`--shield`, or a link's option), which name the value too.
+pub fn shield_horizon(text: Option<&str>, source: &str, command: &str) -> Result<Option<f64>, Failure> {
+    let Some(text) = text else { return Ok(None) };
     let horizon_s: f64 = text
         .parse()
-        .map_err(|_| Failure::usage(format!("{command}: --shield `{text}` must be a number of seconds")))?;
-    let shield = overtake::sim::Shield::new(selector, horizon_s)
-        .map_err(|e| Failure::usage(format!("{command}: --shield `{text}`: {e}")))?;
-    Ok(std::sync::Arc::new(shield))
+        .map_err(|_| Failure::usage(format!("{command}: {source} `{text}` must be a number of seconds")))?;
+    overtake::sim::shield::check_horizon(horizon_s)
+        .map_err(|e| Failure::usage(format!("{command}: {source} `{text}`: {e}")))?;
+    Ok(Some(horizon_s))
+}
+
+/// `selector` behind a lookahead shield over `horizon_s` (s, from [`shield_horizon`]), or as is.
+pub fn shielded(
+    selector: std::sync::Arc<dyn overtake::sim::WeightSelector>,
+    horizon_s: Option<f64>,
+) -> Result<std::sync::Arc<dyn overtake::sim::WeightSelector>, Failure> {
+    match horizon_s {
+        Some(h) => Ok(std::sync::Arc::new(overtake::sim::Shield::new(selector, h).map_err(Failure::usage)?)),
+        None => Ok(selector),
+    }
 }
 
 /// The trained policy in the checkpoint file `path` (default: the shipped one) as a weight

@@ -124,14 +124,14 @@ fn shielded(
     parsed: &Parsed,
     policy: std::sync::Arc<dyn sim::WeightSelector>,
 ) -> Result<std::sync::Arc<dyn sim::WeightSelector>, Failure> {
-    match parsed.value("shield") {
-        Some(text) => inputs::shielded(policy, Some(text), "run"),
+    let horizon_s = match parsed.value("shield") {
+        Some(text) => inputs::shield_horizon(Some(text), "--shield", "run")?,
         None => {
             let from_link = parsed.value("link").and_then(|text| link::page_option(text, "shield"));
-            inputs::shielded(policy, from_link, "run")
-                .map_err(|e| Failure::usage(e.message.replace("--shield", "--link: option shield")))
+            inputs::shield_horizon(from_link, "--link: option shield", "run")?
         }
-    }
+    };
+    inputs::shielded(policy, horizon_s)
 }
 
 /// The scenario from `--link`, `--scenario FILE` or the scenario flags (exactly one source).
