@@ -78,7 +78,8 @@ test('training runs in a worker while the race animates; its policy can be used;
   const pixelsDone = await curvePixels(page);
   assert.ok(pixelsPaused.count > 0 && pixelsDone.count > 0, 'the curves are drawn');
   assert.notEqual(pixelsDone.checksum, pixelsPaused.checksum, 'the curves were redrawn with the last two updates');
-  assert.ok((await raceStep(page)) > stepWhilePaused, 'the race went on animating');
+  // The last two updates can end within one 0.35 s race step, so wait for the next step.
+  await until(async () => (await raceStep(page)) > stepWhilePaused, 'the race to go on animating', 10000);
   console.log(`train: setup ${state.setup_ms.toFixed(0)} ms, ${state.mean_update_ms.toFixed(0)} ms per update (256 env steps)`);
 
   await page.click('#train-use');
