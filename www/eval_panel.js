@@ -28,10 +28,12 @@ const csvCell = (v) => {
 
 /**
  * Wires the panel. `trackId()` is the loaded shipped track's id (throws naming the track when
- * it is not a shipped one); `policy()` is `{bytes, name}` of the RL mode's policy or null.
+ * it is not a shipped one); `policy()` is `{bytes, name}` of the RL mode's policy or null;
+ * `shield()` is the Shield box's horizon in s (0: off), which mode rl runs behind here as in
+ * the race (`overtake campaign --shield S`).
  * Returns `{ evaluate({scenarios, opponent, modes}), state() }` for the test hooks.
  */
-export function setupEvalPanel($, { trackId, policy }) {
+export function setupEvalPanel($, { trackId, policy, shield }) {
   const el = {
     toggle: $('eval-toggle'), panel: $('eval-panel'), scenarios: $('eval-scenarios'),
     opponent: $('eval-opponent'), modes: $('eval-modes'), run: $('eval-run'), stop: $('eval-stop'),
@@ -50,6 +52,8 @@ export function setupEvalPanel($, { trackId, policy }) {
     total: current?.total ?? 0,
     mean_scenario_ms: current?.ms.length ? current.ms.reduce((a, b) => a + b, 0) / current.ms.length : null,
     rows: last?.rows ?? null,
+    selector: last?.selector ?? null,
+    shield_s: last?.shieldS ?? null,
     error: current?.error ?? null,
   });
 
@@ -66,10 +70,11 @@ export function setupEvalPanel($, { trackId, policy }) {
     el.status.textContent = parts.join(' · ');
   };
 
-  const showTable = ({ rows, track, opponent, scenarios }) => {
+  const showTable = ({ rows, track, opponent, scenarios, selector }) => {
     el.table.replaceChildren();
     const caption = document.createElement('caption');
-    caption.textContent = `${track}, opponent ${opponent}, ${scenarios} scenarios per mode, seed ${SEED}`;
+    const rl = selector ? `, rl: ${selector}` : '';
+    caption.textContent = `${track}, opponent ${opponent}, ${scenarios} scenarios per mode, seed ${SEED}${rl}`;
     const head = document.createElement('tr');
     for (const [title] of COLUMNS) {
       const th = document.createElement('th');
@@ -110,11 +115,14 @@ export function setupEvalPanel($, { trackId, policy }) {
     let track;
     let message;
     const selected = policy();
+    const withRl = modes.includes('rl');
+    // Only mode rl is shielded; the CLI refuses --shield without it, and so does the worker.
+    const shieldS = withRl && shield() > 0 ? shield() : null;
     try {
       track = trackId();
-      if (modes.includes('rl') && !selected) throw new Error('modes has rl but no policy is loaded');
+      if (withRl && !selected) throw new Error('modes has rl but no policy is loaded');
       message = { type: 'run', track, scenarios, seed: SEED, opponent, modes,
-        policy: modes.includes('rl') ? selected.bytes.slice() : null, policyName: selected?.name ?? '' };
+        policy: withRl ? selected.bytes.slice() : null, policyName: selected?.name ?? '', shieldS };
     } catch (error) {
       showError(error.message);
       current = { state: 'error', done: 0, total: 0, ms: [], error: error.message };
@@ -132,7 +140,7 @@ export function setupEvalPanel($, { trackId, policy }) {
         if (data.done > 0) current.ms.push(data.ms);
       } else if (data.type === 'rows') {
         current.state = 'done';
-        last = { rows: data.rows, track, opponent, scenarios, modes };
+        last = { rows: data.rows, track, opponent, scenarios, modes, selector: data.selector, shieldS };
         showTable(last);
         end('resolve', { rows: data.rows });
       } else if (data.type === 'error') {
@@ -164,8 +172,10 @@ export function setupEvalPanel($, { trackId, policy }) {
   el.csv.addEventListener('click', () => {
     if (!last) return;
     const lines = [CSV_FIELDS.join(','), ...last.rows.map((r) => CSV_FIELDS.map((f) => csvCell(r[f])).join(','))];
-    download(`${lines.join('\n')}\n`, `overtake-campaign-${last.track}-${last.opponent}-${last.scenarios}.csv`,
-      'text/csv');
+    // A shielded campaign's file says so in its name, as its caption does.
+    const shielded = last.shieldS ? `-shield${last.shieldS}` : '';
+    download(`${lines.join('\n')}\n`,
+      `overtake-campaign-${last.track}-${last.opponent}-${last.scenarios}${shielded}.csv`, 'text/csv');
   });
   refresh();
   return { evaluate, state };

@@ -369,7 +369,8 @@ async function start() {
     }
     return match[1];
   };
-  const evalPanel = setupEvalPanel($, { trackId: shippedId, policy: () => policySource });
+  const evalPanel = setupEvalPanel($, { trackId: shippedId, policy: () => policySource,
+    shield: () => sandbox.policyState().shield_s ?? 0 });
 
   // Test hooks (used by tests/page): read-only views plus the same actions the controls take.
   window.overtake = {

@@ -59,6 +59,12 @@ impl Evaluation {
         self.done >= self.total()
     }
 
+    /// The name of the selector mode rl runs with (e.g. `overtake-rl.safetensors + shield 4 s`),
+    /// `None` without mode rl.
+    pub fn selector_name(&self) -> Option<&str> {
+        self.selector.as_deref().map(|s| s.name())
+    }
+
     /// Runs the next scenario (mode-major, as the CLI); false when there was none left.
     pub fn run_next(&mut self) -> Result<bool, String> {
         if self.finished() {

@@ -10,7 +10,7 @@ use crate::planner::PlannerConfig;
 use crate::rl::PolicySelector;
 use crate::sim::campaign::CampaignSpec;
 use crate::sim::evaluation::{Evaluation, MAX_SCENARIOS};
-use crate::sim::{Mode, OpponentKind, Setup, WeightSelector};
+use crate::sim::{Mode, OpponentKind, Setup, Shield, WeightSelector, shield};
 use crate::track::shipped;
 
 /// A campaign on one shipped track.
@@ -24,8 +24,11 @@ impl WebEvaluation {
     /// A campaign of `scenarios` per mode (1..=1000) from `seed` on the shipped track `track`
     /// (its id, e.g. `oval`) against `opponent` (`reactive` or `raceline`) for the
     /// comma-separated `modes` (`nr`, `ag`, `cd`, `rl`); `policy` (checkpoint bytes, may be
-    /// empty without `rl`) chooses the weights in mode `rl`. Errors name the field and value.
+    /// empty without `rl`) chooses the weights in mode `rl`, behind the lookahead shield over
+    /// `shield_s` seconds when that is given and not 0 (in (0, 10], mode `rl` only; as
+    /// `overtake campaign --shield`). Errors name the field and value.
     #[wasm_bindgen(constructor)]
+    #[allow(clippy::too_many_arguments)] // one per field of the worker's message, as JS passes them
     pub fn new(
         track: &str,
         scenarios: f64,
@@ -34,6 +37,7 @@ impl WebEvaluation {
         modes: &str,
         policy: &[u8],
         policy_name: &str,
+        shield_s: Option<f64>,
     ) -> Result<WebEvaluation, JsError> {
         let scenarios = whole(scenarios, "scenarios", 1, MAX_SCENARIOS as u64)? as usize;
         let seed = whole(seed, "seed", 0, u64::from(u32::MAX))?;
@@ -48,10 +52,24 @@ impl WebEvaluation {
                     .ok_or_else(|| JsError::new(&format!("modes entry `{m}` must be nr, ag, cd or rl")))
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let shield_s = shield_s.filter(|&s| s != 0.0);
+        if let Some(seconds) = shield_s {
+            shield::check_horizon(seconds).map_err(|e| JsError::new(&format!("shield is {seconds}: {e}")))?;
+            if !modes.contains(&Mode::Rl) {
+                return Err(JsError::new(&format!(
+                    "shield is {seconds} but modes has no rl, the only mode it shields"
+                )));
+            }
+        }
         let selector: Option<Arc<dyn WeightSelector>> = if modes.contains(&Mode::Rl) {
-            let selector = PolicySelector::from_bytes(policy, policy_name)
+            let policy = PolicySelector::from_bytes(policy, policy_name)
                 .map_err(|e| JsError::new(&format!("policy {policy_name}: {e}")))?;
-            Some(Arc::new(selector))
+            let policy: Arc<dyn WeightSelector> = Arc::new(policy);
+            Some(match shield_s {
+                // The horizon was checked above, so the shield is always made.
+                Some(seconds) => Arc::new(Shield::new(policy, seconds).map_err(|e| JsError::new(&e))?),
+                None => policy,
+            })
         } else {
             None
         };
@@ -70,6 +88,13 @@ impl WebEvaluation {
     #[wasm_bindgen(js_name = runNext)]
     pub fn run_next(&mut self) -> Result<bool, JsError> {
         self.evaluation.run_next().map_err(|e| JsError::new(&e))
+    }
+
+    /// The name of the selector mode rl runs with: the policy's file name, with ` + shield S s`
+    /// behind the shield; "" without mode rl.
+    #[wasm_bindgen(js_name = selectorName)]
+    pub fn selector_name(&self) -> String {
+        self.evaluation.selector_name().unwrap_or_default().to_owned()
     }
 
     /// Scenarios run so far.
@@ -102,7 +127,7 @@ mod tests {
     }
 
     fn new(track: &str, n: f64, opponent: &str, modes: &str, policy: &[u8]) -> Result<WebEvaluation, String> {
-        WebEvaluation::new(track, n, 1.0, opponent, modes, policy, "p.safetensors").map_err(message)
+        WebEvaluation::new(track, n, 1.0, opponent, modes, policy, "p.safetensors", None).map_err(message)
     }
 
     #[wasm_bindgen_test]
@@ -123,12 +148,58 @@ mod tests {
             let err = new(track, n, opponent, modes, policy).err().unwrap();
             assert!(err.starts_with(expected), "{err}");
         }
+        for (shield_s, modes, expected) in [
+            (12.0, "rl", "shield is 12: shield horizon 12 s must be in (0, 10]"),
+            (-1.0, "rl", "shield is -1: shield horizon -1 s must be in (0, 10]"),
+            (f64::NAN, "rl", "shield is NaN: shield horizon NaN s must be in (0, 10]"),
+            (4.0, "nr,cd", "shield is 4 but modes has no rl"),
+        ] {
+            let made = WebEvaluation::new("oval", 1.0, 1.0, "raceline", modes, SHIPPED, "p", Some(shield_s));
+            let err = made.map(|_| ()).map_err(message).unwrap_err();
+            assert!(err.starts_with(expected), "{err}");
+        }
+    }
+
+    #[wasm_bindgen_test]
+    fn a_shielded_evaluation_gives_the_shielded_campaign_rows() {
+        let mut evaluation = WebEvaluation::new("oval", 1.0, 1.0, "reactive", "rl", SHIPPED, "p", Some(4.0))
+            .map_err(message)
+            .unwrap();
+        assert_eq!(evaluation.selector_name(), "p + shield 4 s");
+        while evaluation.run_next().unwrap() {}
+        let track = shipped::shipped("oval").unwrap().unwrap();
+        let setup = Arc::new(Setup::new("oval", track, PlannerConfig::default()).unwrap());
+        let spec = CampaignSpec {
+            scenarios: 1,
+            seed: 1,
+            opponent: OpponentKind::Reactive,
+            modes: vec![Mode::Rl],
+            threads: 1,
+        };
+        let policy: Arc<dyn WeightSelector> = Arc::new(PolicySelector::from_bytes(SHIPPED, "p").unwrap());
+        let shielded: Arc<dyn WeightSelector> = Arc::new(Shield::new(policy, 4.0).unwrap());
+        let outcomes = campaign::run_with(&setup, &spec, Some(&shielded)).unwrap();
+        let rows = vec![campaign::row(&Mode::Rl, &outcomes[0])];
+        assert_eq!(evaluation.rows(), serde_json::to_string(&rows).unwrap());
+        // 0 is off, as in `Sandbox.setShield`: the bare policy's rows.
+        let mut bare = WebEvaluation::new("oval", 1.0, 1.0, "reactive", "rl", SHIPPED, "p", Some(0.0))
+            .map_err(message)
+            .unwrap();
+        assert_eq!(bare.selector_name(), "p");
+        while bare.run_next().unwrap() {}
+        let policy: Arc<dyn WeightSelector> = Arc::new(PolicySelector::from_bytes(SHIPPED, "p").unwrap());
+        let outcomes = campaign::run_with(&setup, &spec, Some(&policy)).unwrap();
+        assert_eq!(
+            bare.rows(),
+            serde_json::to_string(&vec![campaign::row(&Mode::Rl, &outcomes[0])]).unwrap()
+        );
     }
 
     #[wasm_bindgen_test]
     fn the_rows_are_the_campaign_rows_as_json() {
         let mut evaluation = new("oval", 1.0, "raceline", "nr,rl", SHIPPED).unwrap();
         assert_eq!((evaluation.done(), evaluation.total()), (0, 2));
+        assert_eq!(evaluation.selector_name(), "p.safetensors");
         while evaluation.run_next().unwrap() {}
         let track = shipped::shipped("oval").unwrap().unwrap();
         let setup = Arc::new(Setup::new("oval", track, PlannerConfig::default()).unwrap());

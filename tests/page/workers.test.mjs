@@ -146,6 +146,34 @@ test('a campaign in the worker gives the native CLI rows while the race animates
   await page.close();
 });
 
+test('with the Shield box on, the campaign runs mode rl behind the shield, as campaign --shield', async () => {
+  const { page, errors } = await openPage(env.context, env.url);
+  assert.equal(await hooks(page, 'selectTrack', 'oval.json'), true);
+  await page.click('#eval-toggle');
+  await page.check('#shield');
+  await page.waitForFunction(() => window.overtake.policy().shield_s === 4);
+  const { rows } = await hooks(page, 'evaluate', { scenarios: 1, opponent: 'reactive', modes: ['nr', 'rl'] });
+  const state = await hooks(page, 'evaluationState');
+  const policyName = (await hooks(page, 'policy')).name;
+  assert.equal(state.selector, `${policyName} + shield 4 s`);
+  assert.match(policyName, /overtake-rl\.safetensors$/);
+  assert.equal(state.shield_s, 4);
+  const cli = JSON.parse(execFileSync(BIN, ['campaign', '--track', 'oval', '--opponent', 'reactive',
+    '--modes', 'nr,rl', '--scenarios', '1', '--shield', '4', '--threads', '1', '--json'],
+  { cwd: ROOT, encoding: 'utf8' }));
+  assert.equal(cli.shield_s, 4);
+  assert.deepEqual(rows, cli.rows, 'page and CLI rows differ behind the shield');
+  assert.ok((await page.textContent('#eval-table caption')).endsWith(`, rl: ${policyName} + shield 4 s`));
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#eval-csv')]);
+  assert.equal(download.suggestedFilename(), 'overtake-campaign-oval-reactive-1-shield4.csv');
+  // A campaign without rl is not shielded (the CLI refuses --shield without rl).
+  await hooks(page, 'evaluate', { scenarios: 1, opponent: 'reactive', modes: ['nr'] });
+  const bare = await hooks(page, 'evaluationState');
+  assert.deepEqual([bare.selector, bare.shield_s], ['', null]);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('a campaign with N out of range or on an unshipped track is refused with the reason', async () => {
   const { page, errors } = await openPage(env.context, env.url);
   await page.click('#eval-toggle');
