@@ -11,37 +11,22 @@ mod bench {
     use criterion::{BatchSize, Criterion};
     use overtake::planner::{self, PlannerConfig, WeightSet, fixture};
     use overtake::rl::PolicySelector;
+    use overtake::sim::bench_fixture::behind_reactive;
     use overtake::sim::shield::DEFAULT_HORIZON_S;
-    use overtake::sim::{
-        Mode, OpponentKind, OpponentStart, PredictionKind, Scenario, Setup, Shield, WeightSelector, World,
-    };
+    use overtake::sim::{Mode, PredictionKind, Setup, Shield, WeightSelector};
     use overtake::track::shipped;
 
     pub fn world_step(c: &mut Criterion) {
         let track = shipped::shipped("yas_marina").unwrap().unwrap();
         let setup = Arc::new(Setup::new("yas_marina", track, PlannerConfig::default()).unwrap());
-        let mut scenario = Scenario::paper("yas_marina", OpponentKind::Reactive, Mode::Nr);
-        scenario.ego.s_m = fixture::EGO_START_M;
-        scenario.opponents = vec![OpponentStart {
-            kind: OpponentKind::Reactive,
-            gap_m: fixture::OPPONENT_GAP_M,
-            n_m: 0.0,
-            v_mps: None,
-        }];
-        // Step a world already 10 steps in, so both cars have previous plans (the steady state).
-        let mut warm = World::new(Arc::clone(&setup), &scenario).unwrap();
-        for _ in 0..10 {
-            warm.step();
-        }
+        // Worlds already 10 steps in, so both cars have previous plans (the steady state).
+        let warm = behind_reactive(Arc::clone(&setup), Mode::Nr, None).unwrap();
         c.bench_function("world step, 2 planning cars (ego NR + reactive opponent)", |b| {
             b.iter_batched(|| warm.clone(), |mut w| w.step(), BatchSize::SmallInput)
         });
         // The same step without the answer: one opponent plan and one ego plan fewer.
         let current = Arc::new((*setup).clone().with_prediction(PredictionKind::CurrentPlan));
-        let mut warm_current = World::new(current, &scenario).unwrap();
-        for _ in 0..10 {
-            warm_current.step();
-        }
+        let warm_current = behind_reactive(current, Mode::Nr, None).unwrap();
         c.bench_function("world step, 2 planning cars, current-plan prediction", |b| {
             b.iter_batched(|| warm_current.clone(), |mut w| w.step(), BatchSize::SmallInput)
         });
@@ -73,15 +58,10 @@ mod bench {
         );
         let shield: Arc<dyn WeightSelector> =
             Arc::new(Shield::new(Arc::clone(&policy), DEFAULT_HORIZON_S).unwrap());
-        let mut rl_scenario = scenario.clone();
-        rl_scenario.mode = Mode::Rl;
         for (name, selector) in
             [("world step, mode rl", policy), ("world step, mode rl behind the 4 s shield", shield)]
         {
-            let mut warm_rl = World::with_selector(Arc::clone(&setup), &rl_scenario, selector).unwrap();
-            for _ in 0..10 {
-                warm_rl.step();
-            }
+            let warm_rl = behind_reactive(Arc::clone(&setup), Mode::Rl, Some(&selector)).unwrap();
             c.bench_function(name, |b| {
                 b.iter_batched(|| warm_rl.clone(), |mut w| w.step(), BatchSize::SmallInput)
             });

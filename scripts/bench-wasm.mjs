@@ -4,7 +4,7 @@ import { readFileSync } from 'node:fs';
 import { performance } from 'node:perf_hooks';
 
 const require = createRequire(import.meta.url);
-const { PlannerBench, PpoBench } = require('../target/pkg-node/overtake.js');
+const { PlannerBench, PpoBench, WorldBench } = require('../target/pkg-node/overtake.js');
 const runs = Number(process.argv[2] ?? 200);
 const track = readFileSync(new URL('../tracks/yas_marina.json', import.meta.url), 'utf8');
 
@@ -58,5 +58,35 @@ for (const [lateral, speed, relative] of [[15, 40, false], [15, 40, true]]) {
     runtime: `node ${process.versions.node} wasm`,
     policy_batch1_us_median: Number(infer[10].toFixed(2)),
     ppo_update_ms_median: Math.round(updates[1]),
+  }));
+}
+
+// One world step in mode rl with the shipped policy (benches/world.rs natively): the ego 10 steps
+// into a race 30 m behind the reactive car on Yas Marina, bare and behind the 4 s shield. Each
+// timed call copies the warm world first; the copy's own median is printed to subtract.
+{
+  const policy = readFileSync(new URL('../www/policies/overtake-rl.safetensors', import.meta.url));
+  const median = (fn, count) => {
+    for (const start = performance.now(); performance.now() - start < 1000; ) fn(); // warm-up
+    const times = [];
+    for (let i = 0; i < count; i += 1) {
+      const t0 = performance.now();
+      fn();
+      times.push((performance.now() - t0) * 1000);
+    }
+    times.sort((a, b) => a - b);
+    return times[Math.floor(count / 2)];
+  };
+  const bare = new WorldBench(policy, 0);
+  const shielded = new WorldBench(policy, 4);
+  const copyUs = median(() => bare.copyOnly(), 200);
+  const bareUs = median(() => bare.step(), 100);
+  const shieldedUs = median(() => shielded.step(), 31);
+  console.log(JSON.stringify({
+    runtime: `node ${process.versions.node} wasm`,
+    world_step_rl_us_median: Math.round(bareUs),
+    world_step_rl_shield_4s_us_median: Math.round(shieldedUs),
+    shield_over_bare: Number((shieldedUs / bareUs).toFixed(2)),
+    world_copy_us_median: Math.round(copyUs),
   }));
 }

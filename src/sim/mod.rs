@@ -1,5 +1,6 @@
 //! The simulator: cars on a track, advanced 0.35 s per step along their plans (perfect tracking).
 
+pub mod bench_fixture;
 pub mod campaign;
 mod car;
 pub mod collision;

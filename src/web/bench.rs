@@ -106,3 +106,53 @@ impl PpoBench {
         self.trainer.policy().greedy(&self.obs)
     }
 }
+
+/// One world step in mode rl with a policy, as `benches/world.rs` times it natively:
+/// the ego 10 steps into a race 30 m behind a reactive opponent on the shipped Yas Marina,
+/// bare or behind the lookahead shield.
+#[wasm_bindgen]
+pub struct WorldBench {
+    warm: crate::sim::World,
+}
+
+#[wasm_bindgen]
+impl WorldBench {
+    /// The situation with the policy checkpoint `policy` (the bench passes the shipped one),
+    /// behind the shield over `shield_s` seconds when that is above 0 (in (0, 10]; an error
+    /// names it otherwise).
+    #[wasm_bindgen(constructor)]
+    pub fn new(policy: &[u8], shield_s: f64) -> Result<WorldBench, JsError> {
+        use std::sync::Arc;
+
+        use crate::rl::PolicySelector;
+        use crate::sim::{Mode, Setup, Shield, WeightSelector, bench_fixture};
+        let err = |e: String| JsError::new(&e);
+        let track = crate::track::shipped::shipped("yas_marina")
+            .ok_or_else(|| JsError::new("yas_marina is not shipped"))?
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        let setup = Arc::new(Setup::new("yas_marina", track, PlannerConfig::default()).map_err(err)?);
+        let policy: Arc<dyn WeightSelector> = Arc::new(
+            PolicySelector::from_bytes(policy, "policy")
+                .map_err(|e| JsError::new(&format!("policy: {e}")))?,
+        );
+        let selector =
+            if shield_s > 0.0 { Arc::new(Shield::new(policy, shield_s).map_err(err)?) } else { policy };
+        let warm = bench_fixture::behind_reactive(setup, Mode::Rl, Some(&selector)).map_err(err)?;
+        Ok(WorldBench { warm })
+    }
+
+    /// Steps a copy of the warm world once; returns the ego's arc length after it, m (so the work
+    /// cannot be skipped). The copy is the caller's to time apart: see [`WorldBench::copy_only`].
+    pub fn step(&self) -> f64 {
+        let mut world = self.warm.clone();
+        world.step();
+        world.ego().state.s
+    }
+
+    /// Copies the warm world without stepping it (the part of [`WorldBench::step`] that is not
+    /// the step), m as there.
+    #[wasm_bindgen(js_name = copyOnly)]
+    pub fn copy_only(&self) -> f64 {
+        self.warm.clone().ego().state.s
+    }
+}
