@@ -88,7 +88,7 @@ fn two_shards_merged_write_the_single_runs_tables() {
     let mut args = common.to_vec();
     args.extend(["--wasm-timings", &wasm, "--out", single.to_str().unwrap()]);
     let said = ok(&overtake(&args));
-    assert!(said.contains("20 jobs"), "{said}");
+    assert!(said.contains("24 jobs"), "{said}");
     for k in 0..2 {
         let part = dir.join(format!("part{k}.json"));
         let shard = format!("{k}/2");
@@ -146,10 +146,10 @@ fn reproduce_runs_over_every_reference_circuit() {
     let blocks = v["blocks"].as_array().unwrap();
     let circuits = common::reference_circuits().unwrap().len();
     assert_eq!(circuits, 25);
-    assert_eq!(blocks.len(), 4 + circuits);
+    assert_eq!(blocks.len(), 5 + circuits);
     assert_eq!(blocks[0]["track"], "YasMarina");
     assert_eq!(blocks[2]["track"], "Monza");
-    for b in &blocks[4..] {
+    for b in &blocks[5..] {
         let rows = b["rows"].as_array().unwrap();
         assert_eq!(rows.len(), 2, "{b}");
         assert_eq!(rows[0]["mode"], "nr");

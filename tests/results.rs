@@ -53,6 +53,7 @@ fn plan() -> Plan {
         inputs: BTreeMap::from([("oval".to_owned(), "shipped".to_owned())]),
         options: BTreeMap::new(),
         distance_m: Some(400.0),
+        shield_s: None,
     }
 }
 

@@ -15,7 +15,7 @@ mod run;
 mod runtime;
 
 pub use part::{Merged, PART_FORMAT, PART_VERSION, Part, merge};
-pub use plan::{Block, Job, Plan, Work};
+pub use plan::{Block, Job, Plan, RL_SHIELD, Work, plan_mode};
 pub use record::Record;
 pub use reproduce::{ReproduceCounts, reproduce_plan};
 pub use run::{run, run_with_progress};

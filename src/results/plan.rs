@@ -6,7 +6,17 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::sim::campaign::{self, CampaignSpec};
-use crate::sim::{EgoStart, Mode, OpponentKind, Scenario, Setup};
+use crate::sim::{EgoStart, Mode, OpponentKind, Scenario, Setup, shield};
+
+/// The mode name of the RL policy behind the lookahead shield over [`Plan::shield_s`]: a row of
+/// its own beside the bare policy's `rl` (the shield is not the paper's method).
+pub const RL_SHIELD: &str = "rl-shield";
+
+/// The ego mode a plan's mode name runs, and whether behind the shield; `None` for a name that
+/// is neither a preset nor [`RL_SHIELD`].
+pub fn plan_mode(name: &str) -> Option<(Mode, bool)> {
+    if name == RL_SHIELD { Some((Mode::Rl, true)) } else { Mode::preset(name).map(|m| (m, false)) }
+}
 
 /// The whole computation of one `campaign` or `reproduce` invocation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -22,6 +32,9 @@ pub struct Plan {
     pub options: BTreeMap<String, String>,
     /// Every scenario and lap shortened to this distance, m (`None`: one lap, the paper's rule).
     pub distance_m: Option<f64>,
+    /// The lookahead shield's horizon for the [`RL_SHIELD`] rows, s (`None`: no such rows).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shield_s: Option<f64>,
 }
 
 /// A group of jobs on one track.
@@ -43,7 +56,7 @@ pub enum Work {
     Campaign {
         /// Opponent kind name (`raceline` or `reactive`).
         opponent: String,
-        /// Mode names (`nr`, `ag`, `cd`, `rl`).
+        /// Mode names (`nr`, `ag`, `cd`, `rl`, [`RL_SHIELD`]).
         modes: Vec<String>,
         /// Scenarios per mode.
         scenarios: usize,
@@ -64,6 +77,8 @@ pub struct Job {
     pub block: usize,
     /// The ego mode.
     pub mode: Mode,
+    /// Whether mode rl runs behind the shield ([`RL_SHIELD`]).
+    pub shielded: bool,
     /// Scenario index within the mode (0 for a lap).
     pub index: usize,
 }
@@ -106,10 +121,22 @@ impl Plan {
         {
             return Err(format!("plan: distance_m {d} must be a positive number of metres"));
         }
+        if let Some(h) = self.shield_s {
+            shield::check_horizon(h).map_err(|e| format!("plan: shield_s: {e}"))?;
+        }
         for b in &self.blocks {
             for m in b.work.mode_names() {
-                if Mode::preset(m).is_none() {
-                    return Err(format!("plan block {}: mode `{m}` must be nr, ag, cd or rl", b.name));
+                match plan_mode(m) {
+                    None => {
+                        return Err(format!(
+                            "plan block {}: mode `{m}` must be nr, ag, cd, rl or {RL_SHIELD}",
+                            b.name
+                        ));
+                    }
+                    Some((_, true)) if self.shield_s.is_none() => {
+                        return Err(format!("plan block {}: mode `{m}` needs the plan's shield_s", b.name));
+                    }
+                    Some(_) => {}
                 }
             }
             if let Work::Campaign { opponent, scenarios, .. } = &b.work {
@@ -132,8 +159,8 @@ impl Plan {
         let mut jobs = Vec::new();
         for (block, b) in self.blocks.iter().enumerate() {
             for name in b.work.mode_names() {
-                let mode = Mode::preset(name).unwrap_or(Mode::Nr);
-                jobs.extend((0..b.work.per_mode()).map(|index| Job { block, mode, index }));
+                let (mode, shielded) = plan_mode(name).unwrap_or((Mode::Nr, false));
+                jobs.extend((0..b.work.per_mode()).map(|index| Job { block, mode, shielded, index }));
             }
         }
         jobs
@@ -158,9 +185,9 @@ impl Plan {
             .collect()
     }
 
-    /// Whether any job runs in mode `rl` (and so needs a policy).
+    /// Whether any job runs in mode `rl` or [`RL_SHIELD`] (and so needs a policy).
     pub fn needs_policy(&self) -> bool {
-        self.blocks.iter().any(|b| b.work.mode_names().iter().any(|m| m == "rl"))
+        self.blocks.iter().any(|b| b.work.mode_names().iter().any(|m| m == "rl" || m == RL_SHIELD))
     }
 
     /// The scenario of `job` on `setup` (the job's block's track).

@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use super::paper::{self, PaperRow};
-use super::{Merged, Runtime, Work};
+use super::{Merged, RL_SHIELD, Runtime, Work, plan_mode};
 use crate::sim::Mode;
 use crate::sim::campaign::{self, Outcome, Row};
 
@@ -14,21 +14,35 @@ pub const RUNTIME_HEADING: &str = "## Runtime";
 /// The start of the line that states the wall time.
 pub const WALL_TIME_PREFIX: &str = "Wall time:";
 
-/// The table rows of block `block` (one per mode), as `overtake campaign` gives them.
+/// The table rows of block `block` (one per mode), as `overtake campaign` gives them; a row of
+/// the policy behind the shield has the mode [`RL_SHIELD`].
 pub fn campaign_rows(merged: &Merged, block: usize) -> Vec<Row> {
     let names = merged.plan.blocks[block].work.mode_names();
     names
         .iter()
         .enumerate()
-        .map(|(k, name)| campaign::row(&Mode::preset(name).unwrap_or(Mode::Nr), merged.block_mode(block, k)))
+        .map(|(k, name)| {
+            let mode = plan_mode(name).map_or(Mode::Nr, |(m, _)| m);
+            let mut row = campaign::row(&mode, merged.block_mode(block, k));
+            row.mode.clone_from(name);
+            row
+        })
         .collect()
+}
+
+/// The Configuration cell of a row: the paper's name, or the shielded policy's with its horizon.
+fn configuration(mode: &str, shield_s: Option<f64>) -> String {
+    match (mode, shield_s) {
+        (RL_SHIELD, Some(h)) => format!("RL-based + {h} s lookahead shield (not the paper's)"),
+        _ => campaign::mode_label(mode).to_owned(),
+    }
 }
 
 fn time(t: Option<f64>) -> String {
     t.map_or("–".to_owned(), |t| format!("{t:.1}"))
 }
 
-fn table_with_paper(out: &mut String, rows: &[Row], paper: &[PaperRow]) {
+fn table_with_paper(out: &mut String, rows: &[Row], paper: &[PaperRow], shield_s: Option<f64>) {
     out.push_str(
         "| Configuration | Collision [%] | paper | Time [s] | paper | Overtakes/Lap | paper | Scenarios | Fallback steps | Off-track steps |\n",
     );
@@ -41,7 +55,7 @@ fn table_with_paper(out: &mut String, rows: &[Row], paper: &[PaperRow]) {
         let _ = writeln!(
             out,
             "| {} | {:.1} | {} | {} | {} | {:.2} | {} | {} | {} | {} |",
-            campaign::mode_label(&r.mode),
+            configuration(&r.mode, shield_s),
             r.collision_rate,
             pc(|p| p.collision_pct, 1),
             time(r.mean_overtake_time_s),
@@ -222,6 +236,12 @@ pub fn reproduce_markdown(merged: &Merged) -> String {
         plan.inputs.get("policy").map_or("?", String::as_str),
         super::reproduce::REPRODUCE_SEED
     );
+    if let Some(h) = plan.shield_s {
+        let _ = writeln!(
+            out,
+            "The rows \"RL-based + {h} s lookahead shield\" run the same policy behind the lookahead shield (README: \"A lookahead shield over the policy\"): near a car each choice is played {h} s ahead in a copy of the race and replaced by the next set the policy ranks if it runs into a car. The shield's model of the other car is the simulator itself, so these rows are not the paper's method; the \"RL-based (ours)\" rows are the bare policy's, on the same scenarios.\n"
+        );
+    }
     let wall = if merged.shards > 1 {
         format!(
             "{WALL_TIME_PREFIX} {:.0} s summed over {} shards of {} each (longest shard {:.0} s).",
@@ -234,7 +254,7 @@ pub fn reproduce_markdown(merged: &Merged) -> String {
         format!("{WALL_TIME_PREFIX} {:.0} s on {}.", merged.wall_s, plural(merged.threads, "thread"))
     };
     let _ = writeln!(out, "{wall}\n");
-    let sections: [(&str, &str, &[PaperRow]); 3] = [
+    let sections: [(&str, &str, &[PaperRow]); 4] = [
         (
             "table1-raceline",
             "Table I: Yas Marina, opponent: non-reactive raceline follower",
@@ -246,6 +266,11 @@ pub fn reproduce_markdown(merged: &Merged) -> String {
             "Table II: Monza (unseen in training), opponent: reactive NR planner",
             &paper::TABLE2_MONZA,
         ),
+        (
+            "table2-monza-raceline",
+            "Beyond the paper: Monza (unseen in training), opponent: non-reactive raceline follower",
+            &[],
+        ),
     ];
     for (name, title, theirs) in sections {
         let Some(b) = block_index(merged, name) else { continue };
@@ -256,7 +281,7 @@ pub fn reproduce_markdown(merged: &Merged) -> String {
             plan.blocks[b].track,
             distance_note(merged)
         );
-        table_with_paper(&mut out, &campaign_rows(merged, b), theirs);
+        table_with_paper(&mut out, &campaign_rows(merged, b), theirs, plan.shield_s);
         out.push('\n');
     }
     if let Some(b) = block_index(merged, "table3-laps") {

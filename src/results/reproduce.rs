@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use super::{Block, Plan, Work};
+use super::{Block, Plan, RL_SHIELD, Work};
 
 /// Scenarios per configuration in each table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -36,9 +36,12 @@ pub const GENERALISATION_MODES: [&str; 2] = ["nr", "rl"];
 pub const REPRODUCE_SEED: u64 = 1;
 
 /// The reproduce plan: Table I on track `yas` against both opponent kinds, Table II on `monza`
-/// against the reactive one, Table III's single-car laps on `yas`, and NR vs RL against the
-/// reactive opponent on every track of `circuits`. `inputs` identify the files, `options` the
-/// output options; `distance_m` shortens every run (smoke tests).
+/// against the reactive one and, beyond the paper, against the follower, Table III's single-car
+/// laps on `yas`, and NR vs RL against the reactive opponent on every track of `circuits`.
+/// `inputs` identify the files, `options` the output options; `distance_m` shortens every run
+/// (smoke tests). With `shield_s`, the campaign tables (not the laps or the sweep) get an
+/// [`RL_SHIELD`] row: the policy behind the lookahead shield over that many seconds.
+#[allow(clippy::too_many_arguments)] // each is one input of the CLI's; a struct would only rename them
 pub fn reproduce_plan(
     yas: &str,
     monza: &str,
@@ -47,6 +50,7 @@ pub fn reproduce_plan(
     inputs: BTreeMap<String, String>,
     options: BTreeMap<String, String>,
     distance_m: Option<f64>,
+    shield_s: Option<f64>,
 ) -> Plan {
     let modes = |list: &[&str]| list.iter().map(|m| (*m).to_owned()).collect::<Vec<_>>();
     let campaign = |opponent: &str, list: &[&str], scenarios| Work::Campaign {
@@ -55,21 +59,31 @@ pub fn reproduce_plan(
         scenarios,
         seed: REPRODUCE_SEED,
     };
+    let mut table_modes = TABLE_MODES.to_vec();
+    if shield_s.is_some() {
+        table_modes.push(RL_SHIELD);
+    }
     let mut blocks = vec![
         Block {
             name: "table1-raceline".to_owned(),
             track: yas.to_owned(),
-            work: campaign("raceline", &TABLE_MODES, counts.table1),
+            work: campaign("raceline", &table_modes, counts.table1),
         },
         Block {
             name: "table1-reactive".to_owned(),
             track: yas.to_owned(),
-            work: campaign("reactive", &TABLE_MODES, counts.table1),
+            work: campaign("reactive", &table_modes, counts.table1),
         },
         Block {
             name: "table2-monza".to_owned(),
             track: monza.to_owned(),
-            work: campaign("reactive", &TABLE_MODES, counts.table2),
+            work: campaign("reactive", &table_modes, counts.table2),
+        },
+        // Not in the paper, but in the RL issue's targets (both opponent kinds on both circuits).
+        Block {
+            name: "table2-monza-raceline".to_owned(),
+            track: monza.to_owned(),
+            work: campaign("raceline", &table_modes, counts.table2),
         },
         Block {
             name: "table3-laps".to_owned(),
@@ -82,5 +96,5 @@ pub fn reproduce_plan(
         track: c.clone(),
         work: campaign("reactive", &GENERALISATION_MODES, counts.generalisation),
     }));
-    Plan { command: "reproduce".to_owned(), blocks, inputs, options, distance_m }
+    Plan { command: "reproduce".to_owned(), blocks, inputs, options, distance_m, shield_s }
 }

@@ -7,11 +7,11 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use super::{Plan, Record};
 use crate::sim::campaign::run_scenario;
 use crate::sim::pool::map_in_order;
-use crate::sim::{Setup, Shard, WeightSelector};
+use crate::sim::{Setup, Shard, Shield, WeightSelector};
 
 /// Runs the jobs of `plan` that `shard` owns on `threads` workers and returns their records in
 /// job order. `setups` holds every block's track by id; `selector` chooses the weights in mode
-/// `rl`. The records do not depend on the thread count or on how the jobs are sharded.
+/// `rl`, and behind the shield over the plan's `shield_s` in its `rl-shield` rows. The records do not depend on the thread count or on how the jobs are sharded.
 pub fn run(
     plan: &Plan,
     setups: &BTreeMap<String, Arc<Setup>>,
@@ -38,19 +38,24 @@ pub fn run_with_progress(
             return Err(format!("plan block {}: track `{}` is not loaded", b.name, b.track));
         }
     }
+    let shielded: Option<Arc<dyn WeightSelector>> = match (plan.shield_s, selector) {
+        (Some(h), Some(policy)) => Some(Arc::new(Shield::new(Arc::clone(policy), h)?)),
+        _ => None,
+    };
     let jobs: Vec<(usize, super::Job)> =
         plan.jobs().into_iter().enumerate().filter(|(i, _)| shard.owns(*i)).collect();
     let done = AtomicUsize::new(0);
     let results = map_in_order(&jobs, threads, |(i, job)| {
         let setup = &setups[&plan.blocks[job.block].track];
         let scenario = plan.scenario(setup, job);
-        let result = run_scenario(setup, &scenario, selector);
+        let result = run_scenario(setup, &scenario, if job.shielded { shielded.as_ref() } else { selector });
         progress(done.fetch_add(1, Ordering::Relaxed) + 1, jobs.len());
         result.map(|outcome| Record::new(*i, &outcome)).map_err(|e| {
             format!(
-                "{} job {i} ({} scenario {}): {e}",
+                "{} job {i} ({}{} scenario {}): {e}",
                 plan.blocks[job.block].name,
                 job.mode.name(),
+                if job.shielded { " behind the shield" } else { "" },
                 job.index
             )
         })

@@ -124,6 +124,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             .flatten()
             .collect(),
             distance_m: None,
+            // The campaign's shield, if any, is in its selector: its rows stay `rl`.
+            shield_s: None,
         };
         let setups = BTreeMap::from([(id.clone(), setup)]);
         let records = results::run(&plan, &setups, selector.as_ref(), shard, threads)

@@ -1,7 +1,8 @@
 //! `overtake reproduce --tracks DIR [--quick] [--out FILE.md] [--shard K/N] [--threads N]
-//! [--policy FILE] [--scenarios N] [--distance M] [--wasm-timings FILE] [--json]`: the paper's
-//! Tables I–III, the runtime figures and an NR-vs-RL sweep over every circuit in DIR, with the
-//! paper's numbers beside ours. With `--shard K/N` it runs one shard and writes a part file for
+//! [--policy FILE] [--scenarios N] [--distance M] [--shield SECONDS] [--wasm-timings FILE] [--json]`:
+//! the paper's Tables I–III (and Monza against the follower), the runtime figures and an NR-vs-RL
+//! sweep over every circuit in DIR, with the paper's numbers beside ours; `--shield` adds a row of
+//! the policy behind the lookahead shield to each campaign table. With `--shard K/N` it runs one shard and writes a part file for
 //! `overtake merge`.
 
 use std::collections::BTreeMap;
@@ -19,7 +20,17 @@ use crate::failure::Failure;
 use crate::{inputs, output};
 
 const SPEC: Spec = Spec {
-    options: &["tracks", "out", "shard", "threads", "policy", "scenarios", "distance", "wasm-timings"],
+    options: &[
+        "tracks",
+        "out",
+        "shard",
+        "threads",
+        "policy",
+        "scenarios",
+        "distance",
+        "shield",
+        "wasm-timings",
+    ],
     flags: &["quick", "json"],
 };
 
@@ -40,6 +51,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         Some(_) => ReproduceCounts::all(output::count(&parsed, "scenarios", 1, "reproduce")?),
     };
     let distance_m = output::distance(&parsed, "reproduce")?;
+    let shield_s = inputs::shield_horizon(parsed.value("shield"), "--shield", "reproduce")?;
     let circuits = circuits::load_dir(dir, "tracks", "reproduce")?;
     let yas = circuits::find(&circuits, "yasmarina")
         .ok_or_else(|| {
@@ -74,9 +86,12 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     if let Some(p) = parsed.value("policy") {
         command += &format!(" --policy {p}");
     }
+    if let Some(h) = shield_s {
+        command += &format!(" --shield {h}");
+    }
     let options = BTreeMap::from([("command".to_owned(), command)]);
     let ids: Vec<String> = circuits.iter().map(|c| c.id.clone()).collect();
-    let plan = results::reproduce_plan(&yas, &monza, &ids, counts, inputs_map, options, distance_m);
+    let plan = results::reproduce_plan(&yas, &monza, &ids, counts, inputs_map, options, distance_m, shield_s);
 
     let started = Instant::now();
     let setups = setups(circuits, threads)?;
