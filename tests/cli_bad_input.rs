@@ -297,6 +297,14 @@ const CASES: &[Case] = &[
     case(&["reproduce", "--tracks", "{tmp}/empty"], &["--tracks", "empty", "no .csv or .json"]),
     case(&["reproduce", "--tracks", "{tmp}"], &["--tracks", "not a valid track file"]),
     case(&["reproduce", "--tracks", "{tmp}/only_oval"], &["only_oval", "no Yas Marina track"]),
+    case(
+        &["reproduce", "--tracks", "{tmp}/only_oval", "--shield", "0"],
+        &["reproduce: --shield", "`0`", "(0, 10]"],
+    ),
+    case(
+        &["reproduce", "--tracks", "{tmp}/only_oval", "--shield", "far"],
+        &["reproduce: --shield", "`far`", "seconds"],
+    ),
     case(&["reproduce", "--tracks", "tracks", "--shard", "2/2"], &["--shard", "2/2"]),
     case(&["reproduce", "--tracks", "tracks", "--scenarios", "0"], &["--scenarios 0", "1..="]),
     case(&["reproduce", "--tracks", "tracks", "--distance", "-5"], &["--distance", "-5"]),

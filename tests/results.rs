@@ -6,11 +6,11 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use overtake::planner::PlannerConfig;
-use overtake::results::{self, Block, Merged, Part, Plan, Work, render};
+use overtake::planner::{PlannerConfig, WeightSet};
+use overtake::results::{self, Block, Merged, Part, Plan, RL_SHIELD, Work, render};
 use overtake::rl::PolicySelector;
 use overtake::sim::campaign::{self, CampaignSpec};
-use overtake::sim::{Mode, OpponentKind, Setup, Shard, WeightSelector};
+use overtake::sim::{Mode, OpponentKind, Setup, Shard, Shield, WeightSelector, World};
 use overtake::track::shipped;
 
 const POLICY: &[u8] = include_bytes!("../www/policies/overtake-rl.safetensors");
@@ -159,4 +159,74 @@ fn merge_refuses_parts_that_do_not_belong_together() {
     assert!(e.contains("format `something-else`"), "{e}");
     let e = Part::from_json("y.json", "[1, 2").unwrap_err();
     assert!(e.starts_with("y.json: not a JSON part file"), "{e}");
+}
+
+/// Takes CD, ranks NR next: CD runs into the oval's follower, so the shield has work to do.
+struct PreferCd;
+
+impl WeightSelector for PreferCd {
+    fn select(&self, _world: &World) -> (usize, WeightSet) {
+        (0, WeightSet::CD)
+    }
+
+    fn name(&self) -> &str {
+        "prefer-cd"
+    }
+
+    fn ranked(&self, _world: &World) -> Vec<(usize, WeightSet)> {
+        vec![(0, WeightSet::CD), (1, WeightSet::NR)]
+    }
+}
+
+#[test]
+fn the_rl_shield_rows_run_the_policy_behind_the_plans_shield() {
+    let setups = setups();
+    let scenarios = 4;
+    let mut plan = Plan {
+        blocks: vec![Block {
+            name: "table1-raceline".to_owned(),
+            track: "oval".to_owned(),
+            work: Work::Campaign {
+                opponent: "raceline".to_owned(),
+                modes: vec!["rl".to_owned(), RL_SHIELD.to_owned()],
+                scenarios,
+                seed: 1,
+            },
+        }],
+        distance_m: None,
+        shield_s: Some(4.0),
+        ..plan()
+    };
+    let policy: Arc<dyn WeightSelector> = Arc::new(PreferCd);
+    let records = results::run(&plan, &setups, Some(&policy), Shard::ALL, 2).unwrap();
+    let spec = CampaignSpec {
+        scenarios,
+        seed: 1,
+        opponent: OpponentKind::Raceline,
+        modes: vec![Mode::Rl],
+        threads: 1,
+    };
+    let shielded: Arc<dyn WeightSelector> = Arc::new(Shield::new(Arc::clone(&policy), 4.0).unwrap());
+    for i in 0..scenarios {
+        let sc = campaign::scenario(&setups["oval"], &spec, Mode::Rl, i);
+        let bare = campaign::run_scenario(&setups["oval"], &sc, Some(&policy)).unwrap();
+        let behind = campaign::run_scenario(&setups["oval"], &sc, Some(&shielded)).unwrap();
+        assert_eq!(records[i].digest, bare.digest, "rl scenario {i}");
+        assert_eq!(records[scenarios + i].digest, behind.digest, "rl-shield scenario {i}");
+    }
+    let merged = Merged::single(plan.clone(), &records, None, 1.0, 2);
+    let rows = render::campaign_rows(&merged, 0);
+    assert_eq!([rows[0].mode.as_str(), rows[1].mode.as_str()], ["rl", RL_SHIELD]);
+    // CD collides with the follower; behind the shield it does not, on the same scenarios.
+    assert!(rows[0].collisions > 0 && rows[1].collisions < rows[0].collisions, "{rows:?}");
+    let markdown = render::reproduce_markdown(&merged);
+    assert!(markdown.contains("| RL-based + 4 s lookahead shield (not the paper's) | 0.0 |"), "{markdown}");
+
+    // A shielded row needs the plan's horizon, and the horizon must be one the shield takes.
+    plan.shield_s = None;
+    let e = results::run(&plan, &setups, Some(&policy), Shard::ALL, 1).unwrap_err();
+    assert_eq!(e, "plan block table1-raceline: mode `rl-shield` needs the plan's shield_s");
+    plan.shield_s = Some(12.0);
+    let e = results::run(&plan, &setups, Some(&policy), Shard::ALL, 1).unwrap_err();
+    assert_eq!(e, "plan: shield_s: shield horizon 12 s must be in (0, 10]");
 }
