@@ -6,12 +6,16 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use overtake::planner::{PlannerConfig, WeightSet};
+use overtake::planner::PlannerConfig;
 use overtake::results::{self, Block, Merged, Part, Plan, RL_SHIELD, Work, render};
 use overtake::rl::PolicySelector;
 use overtake::sim::campaign::{self, CampaignSpec};
-use overtake::sim::{Mode, OpponentKind, Setup, Shard, Shield, WeightSelector, World};
+use overtake::sim::{Mode, OpponentKind, Setup, Shard, Shield, WeightSelector};
 use overtake::track::shipped;
+
+#[path = "support/prefer_cd.rs"]
+mod prefer_cd;
+use prefer_cd::PreferCd;
 
 const POLICY: &[u8] = include_bytes!("../www/policies/overtake-rl.safetensors");
 
@@ -159,23 +163,6 @@ fn merge_refuses_parts_that_do_not_belong_together() {
     assert!(e.contains("format `something-else`"), "{e}");
     let e = Part::from_json("y.json", "[1, 2").unwrap_err();
     assert!(e.starts_with("y.json: not a JSON part file"), "{e}");
-}
-
-/// Takes CD, ranks NR next: CD runs into the oval's follower, so the shield has work to do.
-struct PreferCd;
-
-impl WeightSelector for PreferCd {
-    fn select(&self, _world: &World) -> (usize, WeightSet) {
-        (0, WeightSet::CD)
-    }
-
-    fn name(&self) -> &str {
-        "prefer-cd"
-    }
-
-    fn ranked(&self, _world: &World) -> Vec<(usize, WeightSet)> {
-        vec![(0, WeightSet::CD), (1, WeightSet::NR)]
-    }
 }
 
 #[test]

@@ -10,22 +10,9 @@ use overtake::sim::campaign::{self, CampaignSpec};
 use overtake::sim::{Mode, OpponentKind, Setup, Shield, WeightSelector, World};
 use wasm_bindgen_test::wasm_bindgen_test;
 
-/// Takes CD, ranks NR next: CD runs into the follower in the oval scenario below.
-struct PreferCd;
-
-impl WeightSelector for PreferCd {
-    fn select(&self, _world: &World) -> (usize, WeightSet) {
-        (0, WeightSet::CD)
-    }
-
-    fn name(&self) -> &str {
-        "prefer-cd"
-    }
-
-    fn ranked(&self, _world: &World) -> Vec<(usize, WeightSet)> {
-        vec![(0, WeightSet::CD), (1, WeightSet::NR)]
-    }
-}
+#[path = "support/prefer_cd.rs"]
+mod prefer_cd;
+use prefer_cd::PreferCd;
 
 /// [`PreferCd`] that, at each step from `from_s` on, records what holding CD for `ahead_s`
 /// foresees: (world time, foreseen collision time).

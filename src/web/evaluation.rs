@@ -130,6 +130,17 @@ mod tests {
         WebEvaluation::new(track, n, 1.0, opponent, modes, policy, "p.safetensors", None).map_err(message)
     }
 
+    /// The JSON rows of one oval scenario per mode in `modes` against `opponent`, run natively by
+    /// `campaign::run_with` with `selector`: what the wasm face must give.
+    fn native_rows(opponent: OpponentKind, modes: Vec<Mode>, selector: Arc<dyn WeightSelector>) -> String {
+        let track = shipped::shipped("oval").unwrap().unwrap();
+        let setup = Arc::new(Setup::new("oval", track, PlannerConfig::default()).unwrap());
+        let spec = CampaignSpec { scenarios: 1, seed: 1, opponent, modes, threads: 1 };
+        let outcomes = campaign::run_with(&setup, &spec, Some(&selector)).unwrap();
+        let rows: Vec<_> = spec.modes.iter().zip(&outcomes).map(|(m, o)| campaign::row(m, o)).collect();
+        serde_json::to_string(&rows).unwrap()
+    }
+
     #[wasm_bindgen_test]
     fn bad_input_is_an_error_naming_the_field_and_value() {
         for (args, expected) in [
@@ -167,32 +178,16 @@ mod tests {
             .unwrap();
         assert_eq!(evaluation.selector_name(), "p + shield 4 s");
         while evaluation.run_next().unwrap() {}
-        let track = shipped::shipped("oval").unwrap().unwrap();
-        let setup = Arc::new(Setup::new("oval", track, PlannerConfig::default()).unwrap());
-        let spec = CampaignSpec {
-            scenarios: 1,
-            seed: 1,
-            opponent: OpponentKind::Reactive,
-            modes: vec![Mode::Rl],
-            threads: 1,
-        };
         let policy: Arc<dyn WeightSelector> = Arc::new(PolicySelector::from_bytes(SHIPPED, "p").unwrap());
-        let shielded: Arc<dyn WeightSelector> = Arc::new(Shield::new(policy, 4.0).unwrap());
-        let outcomes = campaign::run_with(&setup, &spec, Some(&shielded)).unwrap();
-        let rows = vec![campaign::row(&Mode::Rl, &outcomes[0])];
-        assert_eq!(evaluation.rows(), serde_json::to_string(&rows).unwrap());
+        let shielded: Arc<dyn WeightSelector> = Arc::new(Shield::new(Arc::clone(&policy), 4.0).unwrap());
+        assert_eq!(evaluation.rows(), native_rows(OpponentKind::Reactive, vec![Mode::Rl], shielded));
         // 0 is off, as in `Sandbox.setShield`: the bare policy's rows.
         let mut bare = WebEvaluation::new("oval", 1.0, 1.0, "reactive", "rl", SHIPPED, "p", Some(0.0))
             .map_err(message)
             .unwrap();
         assert_eq!(bare.selector_name(), "p");
         while bare.run_next().unwrap() {}
-        let policy: Arc<dyn WeightSelector> = Arc::new(PolicySelector::from_bytes(SHIPPED, "p").unwrap());
-        let outcomes = campaign::run_with(&setup, &spec, Some(&policy)).unwrap();
-        assert_eq!(
-            bare.rows(),
-            serde_json::to_string(&vec![campaign::row(&Mode::Rl, &outcomes[0])]).unwrap()
-        );
+        assert_eq!(bare.rows(), native_rows(OpponentKind::Reactive, vec![Mode::Rl], policy));
     }
 
     #[wasm_bindgen_test]
@@ -201,18 +196,10 @@ mod tests {
         assert_eq!((evaluation.done(), evaluation.total()), (0, 2));
         assert_eq!(evaluation.selector_name(), "p.safetensors");
         while evaluation.run_next().unwrap() {}
-        let track = shipped::shipped("oval").unwrap().unwrap();
-        let setup = Arc::new(Setup::new("oval", track, PlannerConfig::default()).unwrap());
-        let spec = CampaignSpec {
-            scenarios: 1,
-            seed: 1,
-            opponent: OpponentKind::Raceline,
-            modes: vec![Mode::Nr, Mode::Rl],
-            threads: 1,
-        };
         let selector: Arc<dyn WeightSelector> = Arc::new(PolicySelector::from_bytes(SHIPPED, "p").unwrap());
-        let outcomes = campaign::run_with(&setup, &spec, Some(&selector)).unwrap();
-        let rows: Vec<_> = spec.modes.iter().zip(&outcomes).map(|(m, o)| campaign::row(m, o)).collect();
-        assert_eq!(evaluation.rows(), serde_json::to_string(&rows).unwrap());
+        assert_eq!(
+            evaluation.rows(),
+            native_rows(OpponentKind::Raceline, vec![Mode::Nr, Mode::Rl], selector)
+        );
     }
 }
