@@ -51,41 +51,43 @@ test('training runs in a worker while the race animates; its policy can be used;
   assert.equal(await page.isVisible('#train-panel'), true);
   assert.equal(await page.getAttribute('#train-toggle', 'aria-expanded'), 'true');
   const shipped = (await hooks(page, 'policy')).name;
-  // Four updates of 2 envs × 128 steps; an episode lasts up to 150 steps, so the curves have
-  // points from the second update on.
+  // Eight updates of 2 envs × 128 steps; an episode lasts up to 150 steps, so the curves have
+  // points from the second update on. Eight, not four: the pause takes effect between updates
+  // (about 0.5 s each), and with four a busy CI machine once let the last two run before the
+  // click arrived.
   await page.evaluate(() => {
-    window.__training = window.overtake.train({ steps: 1024 });
+    window.__training = window.overtake.train({ steps: 2048 });
   });
   const stepAtStart = await raceStep(page);
   await until(async () => (await hooks(page, 'trainingState')).updates >= 2, 'two updates');
   await page.click('#train-pause');
   await until(async () => (await hooks(page, 'trainingState')).state === 'paused', 'the pause');
   const paused = await hooks(page, 'trainingState');
-  assert.ok(paused.updates >= 2 && paused.updates < 4, `paused after ${paused.updates} updates`);
+  assert.ok(paused.updates >= 2 && paused.updates < 8, `paused after ${paused.updates} updates`);
   const stepWhilePaused = await raceStep(page);
   assert.ok(stepWhilePaused > stepAtStart, `the race animates during training: ${stepAtStart} -> ${stepWhilePaused}`);
   const pixelsPaused = await curvePixels(page);
   assert.equal(await page.textContent('#train-pause'), 'Resume');
   await page.click('#train-pause');
   const result = await page.evaluate(() => window.__training);
-  assert.equal(result.updates, 4);
-  assert.equal(result.env_steps, 1024);
-  assert.deepEqual(result.logs.map((l) => l.update), [1, 2, 3, 4]);
-  assert.deepEqual(result.logs.map((l) => l.env_steps), [256, 512, 768, 1024]);
+  assert.equal(result.updates, 8);
+  assert.equal(result.env_steps, 2048);
+  assert.deepEqual(result.logs.map((l) => l.update), [1, 2, 3, 4, 5, 6, 7, 8]);
+  assert.deepEqual(result.logs.map((l) => l.env_steps), Array.from({ length: 8 }, (_, k) => 256 * (k + 1)));
   const state = await hooks(page, 'trainingState');
   assert.equal(state.state, 'done');
-  assert.equal(await page.$eval('#train-progress', (p) => [p.value, p.max].join('/')), '1024/1024');
+  assert.equal(await page.$eval('#train-progress', (p) => [p.value, p.max].join('/')), '2048/2048');
   const pixelsDone = await curvePixels(page);
   assert.ok(pixelsPaused.count > 0 && pixelsDone.count > 0, 'the curves are drawn');
-  assert.notEqual(pixelsDone.checksum, pixelsPaused.checksum, 'the curves were redrawn with the last two updates');
-  // The last two updates can end within one 0.35 s race step, so wait for the next step.
+  assert.notEqual(pixelsDone.checksum, pixelsPaused.checksum, 'the curves were redrawn with the updates after the pause');
+  // The updates after the pause can end within one 0.35 s race step, so wait for the next step.
   await until(async () => (await raceStep(page)) > stepWhilePaused, 'the race to go on animating', 10000);
   console.log(`train: setup ${state.setup_ms.toFixed(0)} ms, ${state.mean_update_ms.toFixed(0)} ms per update (256 env steps)`);
 
   await page.click('#train-use');
   await until(async () => (await hooks(page, 'policy')).name !== shipped, 'the trained policy');
   const trained = await hooks(page, 'policy');
-  assert.equal(trained.name, 'trained-1024-steps.safetensors');
+  assert.equal(trained.name, 'trained-2048-steps.safetensors');
   assert.equal(trained.active, true);
   assert.equal(trained.error, null);
   assert.equal(await page.inputValue('#policy-choice'), 'local', 'a trained policy is none of the shipped ones');
@@ -102,7 +104,7 @@ test('training runs in a worker while the race animates; its policy can be used;
   assert.equal(await page.inputValue('#mode'), 'rl');
   // The downloaded checkpoint is a file the upload takes back.
   const [saved] = await Promise.all([page.waitForEvent('download'), page.click('#train-download')]);
-  assert.equal(saved.suggestedFilename(), 'overtake-trained-1024-steps.safetensors');
+  assert.equal(saved.suggestedFilename(), 'overtake-trained-2048-steps.safetensors');
   const bytes = readFileSync(await saved.path());
   assert.ok(bytes.length > 1000, `${bytes.length} bytes`);
   await page.setInputFiles('#train-upload', { name: 'mine.safetensors', mimeType: 'application/octet-stream',
