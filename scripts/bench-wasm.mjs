@@ -1,4 +1,5 @@
-// Median wall time of one planning cycle in the wasm build, in Node (see scripts/bench-wasm).
+// Medians in the wasm build, in Node (see scripts/bench-wasm): the planning cycle, policy inference, a PPO update
+// and a mode-rl world step, bare and behind the shield.
 import { createRequire } from 'node:module';
 import { readFileSync } from 'node:fs';
 import { performance } from 'node:perf_hooks';
@@ -8,27 +9,32 @@ const { PlannerBench, PpoBench, WorldBench } = require('../target/pkg-node/overt
 const runs = Number(process.argv[2] ?? 200);
 const track = readFileSync(new URL('../tracks/yas_marina.json', import.meta.url), 'utf8');
 
-for (const [lateral, speed, relative] of [[15, 40, false], [15, 40, true]]) {
-  const bench = new PlannerBench(track, lateral, speed, relative);
-  // Warm-up for a second, not a count: V8 tiers the module up when its budget runs out, and 20
-  // cycles (12 ms) sometimes ended before that, once giving 891 µs for a 555 µs cycle.
-  for (const start = performance.now(); performance.now() - start < 1000; ) bench.cycle();
+/** Median of `count` timed calls of `fn` in µs, after a second of warm-up calls (not a count: V8
+ * tiers the module up when its budget runs out, and 20 cycles (12 ms) sometimes ended before
+ * that, once giving 891 µs for a 555 µs cycle). */
+const median = (fn, count) => {
+  for (const start = performance.now(); performance.now() - start < 1000; ) fn();
   const times = [];
-  let feasible = 0;
-  for (let i = 0; i < runs; i += 1) {
+  for (let i = 0; i < count; i += 1) {
     const t0 = performance.now();
-    feasible = bench.cycle();
+    fn();
     times.push((performance.now() - t0) * 1000);
   }
   times.sort((a, b) => a - b);
-  const median = times[Math.floor(runs / 2)];
+  return times[Math.floor(count / 2)];
+};
+
+for (const [lateral, speed, relative] of [[15, 40, false], [15, 40, true]]) {
+  const bench = new PlannerBench(track, lateral, speed, relative);
+  let feasible = 0;
+  const cycleUs = median(() => { feasible = bench.cycle(); }, runs);
   const candidates = bench.candidates();
   console.log(JSON.stringify({
     runtime: `node ${process.versions.node} wasm`,
     candidates,
     points_per_candidate: 30,
-    cycle_us_median: Math.round(median),
-    per_candidate_ns: Math.round((median * 1000) / candidates),
+    cycle_us_median: Math.round(cycleUs),
+    per_candidate_ns: Math.round((cycleUs * 1000) / candidates),
     feasible,
     runs,
   }));
@@ -66,17 +72,6 @@ for (const [lateral, speed, relative] of [[15, 40, false], [15, 40, true]]) {
 // timed call copies the warm world first; the copy's own median is printed to subtract.
 {
   const policy = readFileSync(new URL('../www/policies/overtake-rl.safetensors', import.meta.url));
-  const median = (fn, count) => {
-    for (const start = performance.now(); performance.now() - start < 1000; ) fn(); // warm-up
-    const times = [];
-    for (let i = 0; i < count; i += 1) {
-      const t0 = performance.now();
-      fn();
-      times.push((performance.now() - t0) * 1000);
-    }
-    times.sort((a, b) => a - b);
-    return times[Math.floor(count / 2)];
-  };
   const bare = new WorldBench(policy, 0);
   const shielded = new WorldBench(policy, 4);
   const copyUs = median(() => bare.copyOnly(), 200);

@@ -117,7 +117,8 @@ export function setupEvalPanel($, { trackId, policy, shield }) {
     const selected = policy();
     const withRl = modes.includes('rl');
     // Only mode rl is shielded; the CLI refuses --shield without it, and so does the worker.
-    const shieldS = withRl && shield() > 0 ? shield() : null;
+    const horizon = withRl ? shield() : 0;
+    const shieldS = horizon > 0 ? horizon : null;
     try {
       track = trackId();
       if (withRl && !selected) throw new Error('modes has rl but no policy is loaded');

@@ -187,7 +187,8 @@ impl Plan {
 
     /// Whether any job runs in mode `rl` or [`RL_SHIELD`] (and so needs a policy).
     pub fn needs_policy(&self) -> bool {
-        self.blocks.iter().any(|b| b.work.mode_names().iter().any(|m| m == "rl" || m == RL_SHIELD))
+        let rl = |m: &String| plan_mode(m).is_some_and(|(mode, _)| mode == Mode::Rl);
+        self.blocks.iter().any(|b| b.work.mode_names().iter().any(rl))
     }
 
     /// The scenario of `job` on `setup` (the job's block's track).

@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use super::{Plan, Record};
 use crate::sim::campaign::run_scenario;
 use crate::sim::pool::map_in_order;
-use crate::sim::{Setup, Shard, Shield, WeightSelector};
+use crate::sim::{Setup, Shard, WeightSelector, shield};
 
 /// Runs the jobs of `plan` that `shard` owns on `threads` workers and returns their records in
 /// job order. `setups` holds every block's track by id; `selector` chooses the weights in mode
@@ -38,10 +38,8 @@ pub fn run_with_progress(
             return Err(format!("plan block {}: track `{}` is not loaded", b.name, b.track));
         }
     }
-    let shielded: Option<Arc<dyn WeightSelector>> = match (plan.shield_s, selector) {
-        (Some(h), Some(policy)) => Some(Arc::new(Shield::new(Arc::clone(policy), h)?)),
-        _ => None,
-    };
+    // The rl-shield jobs' selector (validation made sure such jobs come with the plan's horizon).
+    let shielded = selector.map(|policy| shield::shielded(Arc::clone(policy), plan.shield_s)).transpose()?;
     let jobs: Vec<(usize, super::Job)> =
         plan.jobs().into_iter().enumerate().filter(|(i, _)| shard.owns(*i)).collect();
     let done = AtomicUsize::new(0);

@@ -52,6 +52,19 @@ impl Shield {
     }
 }
 
+/// `inner` behind the shield over `horizon_s` (s) when given, `inner` itself otherwise: the one
+/// place every caller (CLI, page, evaluation, results) makes its mode-rl selector. An error
+/// names a horizon outside (0, [`MAX_HORIZON_S`]].
+pub fn shielded(
+    inner: Arc<dyn WeightSelector>,
+    horizon_s: Option<f64>,
+) -> Result<Arc<dyn WeightSelector>, String> {
+    match horizon_s {
+        Some(h) => Ok(Arc::new(Shield::new(inner, h)?)),
+        None => Ok(inner),
+    }
+}
+
 /// Checks a shield horizon (s): in (0, [`MAX_HORIZON_S`]], else an error naming the value.
 pub fn check_horizon(horizon_s: f64) -> Result<(), String> {
     if horizon_s > 0.0 && horizon_s <= MAX_HORIZON_S {

@@ -125,7 +125,7 @@ impl WorldBench {
         use std::sync::Arc;
 
         use crate::rl::PolicySelector;
-        use crate::sim::{Mode, Setup, Shield, WeightSelector, bench_fixture};
+        use crate::sim::{Mode, Setup, WeightSelector, bench_fixture, shield};
         let err = |e: String| JsError::new(&e);
         let track = crate::track::shipped::shipped("yas_marina")
             .ok_or_else(|| JsError::new("yas_marina is not shipped"))?
@@ -135,8 +135,7 @@ impl WorldBench {
             PolicySelector::from_bytes(policy, "policy")
                 .map_err(|e| JsError::new(&format!("policy: {e}")))?,
         );
-        let selector =
-            if shield_s > 0.0 { Arc::new(Shield::new(policy, shield_s).map_err(err)?) } else { policy };
+        let selector = shield::shielded(policy, (shield_s > 0.0).then_some(shield_s)).map_err(err)?;
         let warm = bench_fixture::behind_reactive(setup, Mode::Rl, Some(&selector)).map_err(err)?;
         Ok(WorldBench { warm })
     }

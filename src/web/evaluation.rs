@@ -10,7 +10,7 @@ use crate::planner::PlannerConfig;
 use crate::rl::PolicySelector;
 use crate::sim::campaign::CampaignSpec;
 use crate::sim::evaluation::{Evaluation, MAX_SCENARIOS};
-use crate::sim::{Mode, OpponentKind, Setup, Shield, WeightSelector, shield};
+use crate::sim::{Mode, OpponentKind, Setup, WeightSelector, shield};
 use crate::track::shipped;
 
 /// A campaign on one shipped track.
@@ -53,23 +53,20 @@ impl WebEvaluation {
             })
             .collect::<Result<Vec<_>, _>>()?;
         let shield_s = shield_s.filter(|&s| s != 0.0);
-        if let Some(seconds) = shield_s {
-            shield::check_horizon(seconds).map_err(|e| JsError::new(&format!("shield is {seconds}: {e}")))?;
-            if !modes.contains(&Mode::Rl) {
-                return Err(JsError::new(&format!(
-                    "shield is {seconds} but modes has no rl, the only mode it shields"
-                )));
-            }
+        let with_rl = modes.contains(&Mode::Rl);
+        if let (Some(seconds), false) = (shield_s, with_rl) {
+            return Err(JsError::new(&format!(
+                "shield is {seconds} but modes has no rl, the only mode it shields"
+            )));
         }
-        let selector: Option<Arc<dyn WeightSelector>> = if modes.contains(&Mode::Rl) {
+        let selector: Option<Arc<dyn WeightSelector>> = if with_rl {
             let policy = PolicySelector::from_bytes(policy, policy_name)
                 .map_err(|e| JsError::new(&format!("policy {policy_name}: {e}")))?;
-            let policy: Arc<dyn WeightSelector> = Arc::new(policy);
-            Some(match shield_s {
-                // The horizon was checked above, so the shield is always made.
-                Some(seconds) => Arc::new(Shield::new(policy, seconds).map_err(|e| JsError::new(&e))?),
-                None => policy,
-            })
+            let shielded = shield::shielded(Arc::new(policy), shield_s);
+            Some(
+                shielded
+                    .map_err(|e| JsError::new(&format!("shield is {}: {e}", shield_s.unwrap_or_default())))?,
+            )
         } else {
             None
         };
@@ -117,7 +114,7 @@ impl WebEvaluation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::campaign;
+    use crate::sim::{Shield, campaign};
     use wasm_bindgen_test::wasm_bindgen_test;
 
     const SHIPPED: &[u8] = include_bytes!("../../www/policies/overtake-rl.safetensors");

@@ -12,7 +12,7 @@ use wasm_bindgen::prelude::*;
 use super::Sandbox;
 use super::race::to_js;
 use crate::rl::PolicySelector;
-use crate::sim::{Shield, WeightSelector, World, shield};
+use crate::sim::{WeightSelector, World, shield};
 
 /// A step's entry in [`PolicyTrace::chosen`] when the ego did not plan in mode rl.
 pub const NOT_SELECTED: i32 = -1;
@@ -30,10 +30,8 @@ impl RlChoice {
     /// The selector the world runs: the policy, shielded over `shield_s` when set.
     pub fn selector(&self) -> Arc<dyn WeightSelector> {
         let inner = Arc::clone(&self.policy) as Arc<dyn WeightSelector>;
-        match self.shield_s.map(|h| Shield::new(Arc::clone(&inner), h)) {
-            Some(Ok(shielded)) => Arc::new(shielded),
-            _ => inner,
-        }
+        // `Sandbox::set_shield` checked the horizon, so this falls back only in theory.
+        shield::shielded(Arc::clone(&inner), self.shield_s).unwrap_or(inner)
     }
 }
 

@@ -192,10 +192,7 @@ pub fn shielded(
     selector: std::sync::Arc<dyn overtake::sim::WeightSelector>,
     horizon_s: Option<f64>,
 ) -> Result<std::sync::Arc<dyn overtake::sim::WeightSelector>, Failure> {
-    match horizon_s {
-        Some(h) => Ok(std::sync::Arc::new(overtake::sim::Shield::new(selector, h).map_err(Failure::usage)?)),
-        None => Ok(selector),
-    }
+    overtake::sim::shield::shielded(selector, horizon_s).map_err(Failure::usage)
 }
 
 /// The trained policy in the checkpoint file `path` (default: the shipped one) as a weight
