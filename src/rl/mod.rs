@@ -8,6 +8,7 @@ pub mod braking;
 pub mod cartpole;
 pub mod checkpoint;
 mod clock;
+pub mod distill;
 pub mod env;
 pub mod error;
 mod fast;

@@ -326,7 +326,7 @@ impl<E: Env> Trainer<E> {
 }
 
 /// Fisher–Yates shuffle with the project RNG.
-fn shuffle(xs: &mut [usize], rng: &mut Rng) {
+pub(crate) fn shuffle(xs: &mut [usize], rng: &mut Rng) {
     for i in (1..xs.len()).rev() {
         let j = rng.below(i as u64 + 1) as usize;
         xs.swap(i, j);
@@ -334,7 +334,7 @@ fn shuffle(xs: &mut [usize], rng: &mut Rng) {
 }
 
 /// Scales every gradient by `max_norm / ‖g‖` when the global norm over all of them exceeds it.
-fn clip_grad_norm(
+pub(crate) fn clip_grad_norm(
     grads: &mut candle_core::backprop::GradStore,
     vars: &[candle_core::Var],
     max_norm: f32,

@@ -63,6 +63,16 @@ impl PolicySelector {
         &self.library
     }
 
+    /// The observation the policy reads in `world` now (its checkpoint's layout).
+    pub fn observation(&self, world: &World) -> Vec<f32> {
+        observe_as(world, &self.spec)
+    }
+
+    /// The policy itself.
+    pub fn policy(&self) -> &Policy {
+        &self.policy
+    }
+
     /// The action probabilities in `world` now (library order).
     pub fn probabilities(&self, world: &World) -> Vec<f32> {
         self.policy.probabilities(&observe_as(world, &self.spec))

@@ -11,6 +11,8 @@ mod campaign_cmd;
 #[cfg(not(target_arch = "wasm32"))]
 mod circuits;
 #[cfg(not(target_arch = "wasm32"))]
+mod distill;
+#[cfg(not(target_arch = "wasm32"))]
 mod failure;
 #[cfg(not(target_arch = "wasm32"))]
 mod inputs;
@@ -72,6 +74,10 @@ commands:
   select --policies FILE[,FILE...] [--scenarios N] [--seed N] [--threads N]
       [--max-time-ratio R] [--prediction last-plan|current-plan|response] [--json]
                                                 rank policies on our own tracks, name the best
+  distill [--policy FILE] --out FILE.safetensors [--track FILE|ID,...] [--opponents raceline,reactive]
+      [--scenarios N] [--seed N] [--shield S] [--rounds N] [--epochs N] [--learning-rate X]
+      [--intervention-weight W] [--threads N] [--prediction last-plan|current-plan|response] [--json]
+                                                teach the policy the lookahead shield's choices
   raceline --track FILE [--vehicle FILE] --out FILE.json
                                                 optimise the raceline, write a track file caching it
   soak --tracks DIR [--laps N] [--threads N] [--json]
@@ -99,6 +105,7 @@ fn main() {
         "merge" => merge::main(rest),
         "train" => train::main(rest),
         "select" => select_cmd::main(rest),
+        "distill" => distill::main(rest),
         "soak" => soak::main(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");

@@ -1,0 +1,190 @@
+//! `overtake distill [--policy FILE] --out FILE.safetensors [--track ID|FILE,…]
+//! [--opponents raceline,reactive] [--scenarios N] [--seed N] [--shield S] [--rounds N]
+//! [--epochs N] [--learning-rate X] [--intervention-weight W] [--threads N]
+//! [--prediction last-plan|current-plan|response] [--json]`: drives the policy behind the
+//! lookahead shield on campaign scenarios of our own tracks (default: the training tracks
+//! against both opponent kinds, seed 11, apart from validation's 7 and evaluation's 1), and
+//! trains a copy of it to take the shield's set where the shield intervened and its own
+//! distribution elsewhere (`rl::distill`). With `--rounds N` each later round drives the last
+//! round's student, adds its steps to the data and fits a fresh copy of the policy on it all.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use overtake::rl::PolicySelector;
+use overtake::rl::checkpoint::Checkpoint;
+use overtake::rl::distill::{self, Collected, DistillConfig, EpochLog};
+use overtake::sim::{OpponentKind, Setup};
+
+use crate::args::{self, Spec};
+use crate::failure::Failure;
+use crate::output::MAX_SCENARIOS;
+use crate::{inputs, output};
+
+const SPEC: Spec = Spec {
+    options: &[
+        "policy",
+        "out",
+        "track",
+        "opponents",
+        "scenarios",
+        "seed",
+        "shield",
+        "rounds",
+        "epochs",
+        "learning-rate",
+        "intervention-weight",
+        "threads",
+        "prediction",
+    ],
+    flags: &["json"],
+};
+
+/// Scenarios per (track, opponent) set by default.
+const DEFAULT_SCENARIOS: usize = 60;
+/// The collection seed by default: neither validation's 7 nor evaluation's 1.
+const DEFAULT_SEED: u64 = 11;
+
+/// Runs `overtake distill` with the arguments after the subcommand name.
+pub fn main(argv: &[String]) -> Result<(), Failure> {
+    let parsed = args::parse("distill", argv, &SPEC)?;
+    let out = parsed.value("out").ok_or("distill: --out FILE.safetensors is required")?;
+    let scenarios = parsed.parse_within(
+        "distill",
+        "scenarios",
+        DEFAULT_SCENARIOS,
+        1..=MAX_SCENARIOS,
+        "a whole number",
+    )?;
+    let seed: u64 = parsed.parse_or("seed", DEFAULT_SEED, "a whole number")?;
+    let rounds = parsed.parse_within("distill", "rounds", 1, 1..=20, "a whole number")?;
+    let threads = output::threads(&parsed, "distill")?;
+    let horizon_s =
+        inputs::shield_horizon(Some(parsed.value("shield").unwrap_or("4")), "--shield", "distill")?
+            .unwrap_or(overtake::sim::shield::DEFAULT_HORIZON_S);
+    let defaults = DistillConfig::default();
+    let config = DistillConfig {
+        epochs: parsed.parse_within("distill", "epochs", defaults.epochs, 1..=1000, "a whole number")?,
+        learning_rate: parsed.parse_within(
+            "distill",
+            "learning-rate",
+            defaults.learning_rate,
+            1e-9..=0.1,
+            "a number",
+        )?,
+        intervention_weight: parsed.parse_within(
+            "distill",
+            "intervention-weight",
+            defaults.intervention_weight,
+            0.0..=1e6,
+            "a number",
+        )?,
+        seed,
+        ..defaults
+    };
+    let prediction = inputs::prediction(parsed.value("prediction"), "distill")?;
+    let (bytes, name) = inputs::policy_bytes(parsed.value("policy"), "distill")?;
+    let teacher = read(&bytes, name)?;
+    let mut opponents = Vec::new();
+    for kind in parsed.value("opponents").unwrap_or("raceline,reactive").split(',') {
+        opponents.push(inputs::opponent_kind(kind.trim(), "distill")?);
+    }
+    let default = overtake::rl::training::TRAINING_TRACKS.join(",");
+    let mut sets: Vec<(Arc<Setup>, OpponentKind)> = Vec::new();
+    for value in parsed.value("track").unwrap_or(&default).split(',') {
+        let (id, track) = inputs::track_by_path_or_id(value.trim(), "distill")?;
+        let setup = inputs::setup_with(
+            &id,
+            track,
+            overtake::planner::PlannerConfig::default(),
+            prediction,
+            "distill",
+        )?;
+        sets.extend(opponents.iter().map(|&kind| (Arc::clone(&setup), kind)));
+    }
+    let json = parsed.flag("json");
+    let started = Instant::now();
+    let mut data = Collected::default();
+    let mut driver_bytes = bytes.clone();
+    let mut reports = Vec::new();
+    let mut student_bytes = Vec::new();
+    for round in 1..=rounds {
+        let driver = Arc::new(
+            PolicySelector::from_bytes(&driver_bytes, name)
+                .map_err(|e| Failure::runtime(format!("distill: round {round}: {e}")))?,
+        );
+        let collected =
+            distill::collect(&driver, &sets, scenarios, seed + round as u64 - 1, horizon_s, threads)
+                .map_err(|e| Failure::runtime(format!("distill: round {round}: {e}")))?;
+        for set in &collected.sets {
+            if !json {
+                eprintln!(
+                    "round {round}: {} {}: {} scenarios, {} steps, {} interventions, {} collisions, {} overtakes",
+                    set.track,
+                    set.opponent,
+                    set.scenarios,
+                    set.steps,
+                    set.interventions,
+                    set.collisions,
+                    set.overtakes
+                );
+            }
+        }
+        reports.push(serde_json::json!({ "round": round, "sets": collected.sets }));
+        data.samples.extend(collected.samples);
+        data.sets.extend(collected.sets);
+        let mut student = read(&bytes, name)?;
+        let mut epochs: Vec<EpochLog> = Vec::new();
+        distill::fit(&teacher.policy, &mut student.policy, &data.samples, &config, |log| {
+            if !json {
+                eprintln!("{}", serde_json::to_string(log).unwrap_or_default());
+            }
+            epochs.push(log.clone());
+        })
+        .map_err(|e| Failure::runtime(format!("distill: round {round}: {e}")))?;
+        student_bytes = student.to_bytes().map_err(|e| Failure::runtime(format!("distill: {e}")))?;
+        if let Some(last) = reports.last_mut() {
+            last["epochs"] = serde_json::json!(epochs);
+        }
+        driver_bytes.clone_from(&student_bytes);
+    }
+    std::fs::write(out, &student_bytes)
+        .map_err(|e| Failure::runtime(format!("distill: --out {out}: {e}")))?;
+    let wall_s = started.elapsed().as_secs_f64();
+    let interventions = data.samples.iter().filter(|s| s.intervened()).count();
+    if json {
+        let summary = serde_json::json!({
+            "out": out,
+            "policy": name,
+            "policy_hash": inputs::hash_bytes(&bytes),
+            "hash": inputs::hash_bytes(&student_bytes),
+            "scenarios": scenarios,
+            "seed": seed,
+            "shield_s": horizon_s,
+            "rounds": reports,
+            "samples": data.samples.len(),
+            "interventions": interventions,
+            "config": config,
+            "prediction": prediction.name(),
+            "threads": threads,
+            "wall_s": wall_s,
+        });
+        println!("{summary}");
+    } else {
+        println!(
+            "distilled the {horizon_s} s shield into {name} from {} steps ({interventions} interventions) in {wall_s:.0} s: {out}",
+            data.samples.len()
+        );
+    }
+    Ok(())
+}
+
+/// The checkpoint in `bytes`, its errors naming `--policy` and `name`.
+fn read(bytes: &[u8], name: &str) -> Result<Checkpoint, Failure> {
+    let checkpoint = Checkpoint::from_bytes_unchecked(bytes)
+        .map_err(|e| Failure::usage(format!("distill: --policy {name}: {e}")))?;
+    // The selector's checks (a racing layout, one weight set per action) apply to the teacher too.
+    PolicySelector::from_bytes(bytes, name)
+        .map_err(|e| Failure::usage(format!("distill: --policy {name}: {e}")))?;
+    Ok(checkpoint)
+}

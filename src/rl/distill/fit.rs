@@ -1,0 +1,178 @@
+//! Fitting a copy of the policy to the shield's choices: a KL divergence towards the shield's set
+//! where it intervened, and towards the teacher's own probabilities everywhere else, so the
+//! student changes where the shield saw a contact coming and nowhere it did not.
+
+use candle_core::{D, Device, Tensor};
+use candle_nn::{AdamW, Optimizer, ParamsAdamW};
+use serde::Serialize;
+
+use super::Sample;
+use crate::rl::fast::softmax;
+use crate::rl::policy::argmax;
+use crate::rl::ppo::{clip_grad_norm, shuffle};
+use crate::rl::{Policy, RlError};
+use crate::rng::Rng;
+
+/// The fit's hyper-parameters.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DistillConfig {
+    /// Passes over the samples.
+    pub epochs: usize,
+    /// Adam learning rate, constant.
+    pub learning_rate: f64,
+    /// Samples per gradient step.
+    pub minibatch: usize,
+    /// Weight of an intervened step in the loss, against 1 for every other step: interventions
+    /// are a few per thousand steps, and without it the anchor drowns them.
+    pub intervention_weight: f32,
+    /// Weight of the critic's squared distance to the teacher's values (keeps the value head
+    /// usable for a later PPO fine-tune).
+    pub value_coef: f32,
+    /// Global gradient-norm clip.
+    pub max_grad_norm: f32,
+    /// Seed of the minibatch order.
+    pub seed: u64,
+}
+
+impl Default for DistillConfig {
+    fn default() -> Self {
+        DistillConfig {
+            epochs: 8,
+            learning_rate: 1e-4,
+            minibatch: 256,
+            intervention_weight: 20.0,
+            value_coef: 0.1,
+            max_grad_norm: 0.5,
+            seed: 1,
+        }
+    }
+}
+
+/// One pass over the samples.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EpochLog {
+    /// Pass number, from 1.
+    pub epoch: usize,
+    /// Mean minibatch loss: the weighted KL divergence from the targets to the student's
+    /// distribution (nats; 0 when it matches them) plus the value term.
+    pub loss: f32,
+    /// Share of intervened steps where the student's greedy choice is the shield's (0–1;
+    /// `None` without interventions).
+    pub shield_agreement: Option<f64>,
+    /// Share of the other steps where the student's greedy choice is the teacher's (0–1).
+    pub teacher_agreement: Option<f64>,
+}
+
+/// Greedy agreement of `policy` with the shield on intervened steps and with `teacher_choice`
+/// on the others.
+fn agreement(policy: &Policy, samples: &[Sample], teacher_choice: &[usize]) -> (Option<f64>, Option<f64>) {
+    let (mut shield, mut shield_n, mut teacher, mut teacher_n) = (0usize, 0usize, 0usize, 0usize);
+    for (s, &t) in samples.iter().zip(teacher_choice) {
+        let g = policy.greedy(&s.obs);
+        if s.intervened() {
+            shield_n += 1;
+            shield += usize::from(g == s.shielded);
+        } else {
+            teacher_n += 1;
+            teacher += usize::from(g == t);
+        }
+    }
+    let share = |k: usize, n: usize| (n > 0).then(|| k as f64 / n as f64);
+    (share(shield, shield_n), share(teacher, teacher_n))
+}
+
+/// Trains `student` (start it as a copy of `teacher`) on `samples` for `config.epochs` passes,
+/// calling `on_epoch` after each. Every sample's observation must fit the teacher's spec and its
+/// actions its action count; an error names the first that does not.
+pub fn fit(
+    teacher: &Policy,
+    student: &mut Policy,
+    samples: &[Sample],
+    config: &DistillConfig,
+    mut on_epoch: impl FnMut(&EpochLog),
+) -> Result<(), RlError> {
+    let (obs_len, actions) = (teacher.spec().len(), teacher.actions());
+    if student.spec() != teacher.spec() || student.actions() != actions {
+        return Err(RlError::InvalidConfig("the student's spec or action count is not the teacher's".into()));
+    }
+    if config.epochs == 0 || config.minibatch == 0 {
+        return Err(RlError::InvalidConfig(format!(
+            "distill needs epochs and minibatch ≥ 1 (epochs {}, minibatch {})",
+            config.epochs, config.minibatch
+        )));
+    }
+    if let Some((i, s)) = samples
+        .iter()
+        .enumerate()
+        .find(|(_, s)| s.obs.len() != obs_len || s.chosen >= actions || s.shielded >= actions)
+    {
+        return Err(RlError::InvalidConfig(format!(
+            "sample {i} has {} features and actions {} / {}; the policy reads {obs_len} and has {actions}",
+            s.obs.len(),
+            s.chosen,
+            s.shielded
+        )));
+    }
+    // Targets: the shield's set one-hot where it intervened, the teacher's distribution elsewhere.
+    let mut targets = Vec::with_capacity(samples.len() * actions);
+    let mut values = Vec::with_capacity(samples.len());
+    let mut teacher_choice = Vec::with_capacity(samples.len());
+    for s in samples {
+        let logits = teacher.logits(&s.obs);
+        teacher_choice.push(argmax(&logits));
+        values.push(teacher.value(&s.obs));
+        if s.intervened() {
+            targets.extend((0..actions).map(|a| if a == s.shielded { 1.0f32 } else { 0.0 }));
+        } else {
+            targets.extend(softmax(&logits));
+        }
+    }
+    // The targets' own entropy, so the loss is a KL divergence: 0 at the teacher itself.
+    let entropies: Vec<f32> =
+        targets.chunks(actions).map(|t| t.iter().filter(|&&p| p > 0.0).map(|&p| -p * p.ln()).sum()).collect();
+    let weights: Vec<f32> =
+        samples.iter().map(|s| if s.intervened() { config.intervention_weight } else { 1.0 }).collect();
+    let params = ParamsAdamW { lr: config.learning_rate, weight_decay: 0.0, ..ParamsAdamW::default() };
+    let mut optimizer = AdamW::new(student.vars(), params)?;
+    let mut rng = Rng::new(config.seed);
+    let mut order: Vec<usize> = (0..samples.len()).collect();
+    let dev = &Device::Cpu;
+    for epoch in 1..=config.epochs {
+        shuffle(&mut order, &mut rng);
+        let (mut sum, mut batches) = (0.0f64, 0usize);
+        for idx in order.chunks(config.minibatch) {
+            let k = idx.len();
+            let mut o = Vec::with_capacity(k * obs_len);
+            let mut t = Vec::with_capacity(k * actions);
+            for &i in idx {
+                o.extend_from_slice(&samples[i].obs);
+                t.extend_from_slice(&targets[i * actions..(i + 1) * actions]);
+            }
+            let w: Vec<f32> = idx.iter().map(|&i| weights[i]).collect();
+            let h: Vec<f32> = idx.iter().map(|&i| entropies[i]).collect();
+            let v: Vec<f32> = idx.iter().map(|&i| values[i]).collect();
+            let (logits, value) = student.forward(&Tensor::from_vec(o, (k, obs_len), dev)?)?;
+            let logp = candle_nn::ops::log_softmax(&logits, D::Minus1)?;
+            let ce = (Tensor::from_vec(t, (k, actions), dev)? * logp)?.sum(1)?.neg()?;
+            let kl = (ce - Tensor::from_vec(h, k, dev)?)?;
+            let w = Tensor::from_vec(w, k, dev)?;
+            let policy_loss = ((kl * &w)?.sum_all()? / f64::from(w.sum_all()?.to_scalar::<f32>()?))?;
+            let value_loss = (value - Tensor::from_vec(v, k, dev)?)?.sqr()?.mean_all()?;
+            let total = (policy_loss + (value_loss * f64::from(config.value_coef))?)?;
+            sum += f64::from(total.to_scalar::<f32>()?);
+            batches += 1;
+            let mut grads = total.backward()?;
+            clip_grad_norm(&mut grads, &student.vars(), config.max_grad_norm)?;
+            optimizer.step(&grads)?;
+        }
+        student.refresh()?;
+        let (shield_agreement, teacher_agreement) = agreement(student, samples, &teacher_choice);
+        on_epoch(&EpochLog {
+            epoch,
+            loss: (sum / batches.max(1) as f64) as f32,
+            shield_agreement,
+            teacher_agreement,
+        });
+    }
+    Ok(())
+}

@@ -1,0 +1,148 @@
+//! Distilling the lookahead shield into the policy (`rl::distill`): recording the shielded
+//! policy changes none of its choices and marks the steps where the shield took another set;
+//! fitting moves the copy's greedy choice to the shield's set there and keeps the teacher's
+//! elsewhere, deterministically; bad samples are refused by value.
+
+use std::sync::Arc;
+
+use overtake::planner::PlannerConfig;
+use overtake::rl::PolicySelector;
+use overtake::rl::checkpoint::Checkpoint;
+use overtake::rl::distill::{self, DistillConfig, Sample};
+use overtake::sim::campaign::{self, CampaignSpec};
+use overtake::sim::{Mode, OpponentKind, Scenario, Setup, WeightSelector};
+
+const SHIPPED: &[u8] = include_bytes!("../www/policies/overtake-rl.safetensors");
+
+fn braking_park() -> Arc<Setup> {
+    let track = overtake::track::shipped::shipped("braking_park").unwrap().unwrap();
+    Arc::new(Setup::new("braking_park", track, PlannerConfig::default()).unwrap())
+}
+
+/// Scenario 10 of Braking Park's 40-scenario follower campaign (seed 1): the shipped policy
+/// runs into the follower there, and behind the 4 s shield it does not (README, the shield).
+fn contact_scenario(setup: &Setup) -> Scenario {
+    let spec = CampaignSpec {
+        scenarios: 40,
+        seed: 1,
+        opponent: OpponentKind::Raceline,
+        modes: vec![Mode::Rl],
+        threads: 1,
+    };
+    campaign::scenario(setup, &spec, Mode::Rl, 10)
+}
+
+fn shipped() -> Arc<PolicySelector> {
+    Arc::new(PolicySelector::from_bytes(SHIPPED, "shipped").unwrap())
+}
+
+#[test]
+fn recording_the_shielded_policy_changes_no_choice_and_marks_the_interventions() {
+    let setup = braking_park();
+    let sc = contact_scenario(&setup);
+    let policy = shipped();
+    let recorded = distill::record(&policy, &setup, std::slice::from_ref(&sc), 4.0, 1).unwrap();
+    let (samples, metrics) = &recorded[0];
+    let as_selector: Arc<dyn WeightSelector> = Arc::clone(&policy) as Arc<dyn WeightSelector>;
+    let shielded = overtake::sim::shield::shielded(Arc::clone(&as_selector), Some(4.0)).unwrap();
+    let reference = campaign::run_scenario(&setup, &sc, Some(&shielded)).unwrap();
+    let bare = campaign::run_scenario(&setup, &sc, Some(&as_selector)).unwrap();
+    // Recording is the shielded campaign's run to the bit, and the shield clears the contact.
+    assert_eq!(metrics, &reference.metrics);
+    assert!(!metrics.collision && metrics.overtakes() == 2, "{metrics:?}");
+    let contact_s = bare.metrics.collision_time_s.expect("the bare policy runs into the follower");
+    assert!((13.0..13.8).contains(&contact_s), "{contact_s}");
+    // One sample per planning step; `chosen` is the policy's own greedy choice.
+    assert_eq!(samples.len(), metrics.steps);
+    assert!(samples.iter().all(|s| s.chosen == policy.policy().greedy(&s.obs)));
+    // The first intervention comes within the horizon before the bare run's contact: the shield
+    // foresaw it there (0.35 s per planning step).
+    let steps: Vec<usize> = (0..samples.len()).filter(|&i| samples[i].intervened()).collect();
+    assert!(!steps.is_empty() && steps.len() <= 5, "{steps:?}");
+    let first_s = steps[0] as f64 * 0.35;
+    assert!(first_s < contact_s && first_s > contact_s - 4.0 - 0.35, "{first_s} {contact_s}");
+}
+
+/// The shipped policy (a fresh one's near-uniform logits would tie everywhere), `rows` random
+/// observations in [-1, 1], and every `every`-th of them labelled by a "shield" with the set
+/// after the teacher's greedy one.
+fn synthetic(rows: usize, every: usize) -> (Checkpoint, Vec<Sample>) {
+    let checkpoint = Checkpoint::from_bytes_unchecked(SHIPPED).unwrap();
+    let (policy, spec) = (&checkpoint.policy, checkpoint.policy.spec());
+    let mut rng = overtake::rng::Rng::new(9);
+    let samples = (0..rows)
+        .map(|i| {
+            let obs: Vec<f32> = (0..spec.len()).map(|_| rng.uniform(-1.0, 1.0) as f32).collect();
+            let chosen = policy.greedy(&obs);
+            let shielded = if i % every == 0 { (chosen + 1) % 3 } else { chosen };
+            Sample { obs, chosen, shielded }
+        })
+        .collect();
+    (checkpoint, samples)
+}
+
+fn copy(checkpoint: &Checkpoint) -> Checkpoint {
+    Checkpoint::from_bytes_unchecked(&checkpoint.to_bytes().unwrap()).unwrap()
+}
+
+#[test]
+fn fitting_takes_the_shields_set_where_it_intervened_and_keeps_the_teachers_elsewhere() {
+    let (teacher, samples) = synthetic(400, 50);
+    let mut student = copy(&teacher);
+    let config = DistillConfig { epochs: 30, learning_rate: 1e-3, ..DistillConfig::default() };
+    let mut logs = Vec::new();
+    distill::fit(&teacher.policy, &mut student.policy, &samples, &config, |l| logs.push(l.clone())).unwrap();
+    let (first, last) = (&logs[0], logs.last().unwrap());
+    assert_eq!(logs.len(), 30);
+    assert_eq!(last.shield_agreement, Some(1.0), "{last:?}");
+    // Random observations put many of the teacher's choices near a tie, so a few flip.
+    assert!(last.teacher_agreement.unwrap() >= 0.9, "{last:?}");
+    assert!(last.loss < 0.5 * first.loss, "{first:?} {last:?}");
+    // At the start the student is the teacher: every other step agrees, no intervened one does.
+    let mut fresh = copy(&teacher);
+    let mut once = Vec::new();
+    let no_steps = DistillConfig { learning_rate: 1e-9, epochs: 1, ..DistillConfig::default() };
+    distill::fit(&teacher.policy, &mut fresh.policy, &samples, &no_steps, |l| once.push(l.clone())).unwrap();
+    assert_eq!((once[0].shield_agreement, once[0].teacher_agreement), (Some(0.0), Some(1.0)), "{once:?}");
+    // Each intervened step, one by one, now goes the shield's way.
+    for s in samples.iter().filter(|s| s.intervened()) {
+        assert_eq!(student.policy.greedy(&s.obs), s.shielded);
+    }
+}
+
+#[test]
+fn fitting_is_deterministic_for_a_seed() {
+    let (teacher, samples) = synthetic(300, 30);
+    let fit = |seed: u64| {
+        let mut student = copy(&teacher);
+        let config = DistillConfig { epochs: 3, seed, ..DistillConfig::default() };
+        distill::fit(&teacher.policy, &mut student.policy, &samples, &config, |_| {}).unwrap();
+        student.to_bytes().unwrap()
+    };
+    assert_eq!(fit(3), fit(3));
+    assert_ne!(fit(3), fit(4));
+}
+
+#[test]
+fn bad_samples_and_settings_are_refused_by_value() {
+    let (teacher, mut samples) = synthetic(20, 5);
+    let mut student = copy(&teacher);
+    let config = DistillConfig::default();
+    let len = samples[0].obs.len();
+    samples[3].obs.pop();
+    let e = distill::fit(&teacher.policy, &mut student.policy, &samples, &config, |_| {}).unwrap_err();
+    assert!(e.to_string().contains(&format!("sample 3 has {} features", len - 1)), "{e}");
+    samples[3].obs.push(0.0);
+    samples[7].shielded = 3;
+    let e = distill::fit(&teacher.policy, &mut student.policy, &samples, &config, |_| {}).unwrap_err();
+    assert!(e.to_string().contains("sample 7") && e.to_string().contains("has 3"), "{e}");
+    samples[7].shielded = 0;
+    let zero = DistillConfig { epochs: 0, ..DistillConfig::default() };
+    let e = distill::fit(&teacher.policy, &mut student.policy, &samples, &zero, |_| {}).unwrap_err();
+    assert!(e.to_string().contains("epochs 0"), "{e}");
+    // Nothing was fitted: the student is still the teacher.
+    assert_eq!(student.to_bytes().unwrap(), teacher.to_bytes().unwrap());
+    let setup = braking_park();
+    let e = distill::record(&shipped(), &setup, &[contact_scenario(&setup)], 0.0, 1).unwrap_err();
+    assert!(e.to_string().contains("shield horizon 0 s"), "{e}");
+}
