@@ -259,6 +259,24 @@ const CASES: &[Case] = &[
     ),
     case(&["train", "--out", "{tmp}/p.safetensors", "--respawn", "yes"], &["yes"]),
     case(&["train", "--steps", "10"], &["--out"]),
+    // distill
+    case(&["distill"], &["--out", "required"]),
+    case(&["distill", "--out", "{tmp}/d.safetensors", "--shield", "0"], &["--shield", "`0`"]),
+    case(
+        &["distill", "--out", "{tmp}/d.safetensors", "--opponents", "raceline,ghost"],
+        &["--opponents", "ghost"],
+    ),
+    case(&["distill", "--out", "{tmp}/d.safetensors", "--policy", "Cargo.toml"], &["--policy", "Cargo.toml"]),
+    case(&["distill", "--out", "{tmp}/d.safetensors", "--epochs", "0"], &["--epochs", "0"]),
+    case(&["distill", "--out", "{tmp}/d.safetensors", "--rounds", "0"], &["--rounds", "0"]),
+    case(
+        &["distill", "--out", "{tmp}/d.safetensors", "--intervention-weight", "-1"],
+        &["--intervention-weight", "-1"],
+    ),
+    case(
+        &["distill", "--out", "{tmp}/d.safetensors", "--track", "{tmp}/missing.csv"],
+        &["--track", "missing.csv"],
+    ),
     // raceline
     case(&["raceline", "--track", "{tmp}/missing.csv", "--out", "{tmp}/r.json"], &["--track", "missing.csv"]),
     case(&["raceline", "--track", "{tmp}/garbage.bin", "--out", "{tmp}/r.json"], &["--track", "garbage.bin"]),

@@ -86,8 +86,11 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let (bytes, name) = inputs::policy_bytes(parsed.value("policy"), "distill")?;
     let teacher = read(&bytes, name)?;
     let mut opponents = Vec::new();
-    for kind in parsed.value("opponents").unwrap_or("raceline,reactive").split(',') {
-        opponents.push(inputs::opponent_kind(kind.trim(), "distill")?);
+    let kinds = parsed.value("opponents").unwrap_or("raceline,reactive");
+    for kind in kinds.split(',') {
+        opponents.push(OpponentKind::from_name(kind.trim()).ok_or_else(|| {
+            Failure::usage(format!("distill: --opponents `{kinds}`: `{kind}` must be raceline or reactive"))
+        })?);
     }
     let default = overtake::rl::training::TRAINING_TRACKS.join(",");
     let mut sets: Vec<(Arc<Setup>, OpponentKind)> = Vec::new();
