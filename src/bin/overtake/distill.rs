@@ -6,7 +6,8 @@
 //! against both opponent kinds, seed 11, apart from validation's 7 and evaluation's 1), and
 //! trains a copy of it to take the shield's set where the shield intervened and its own
 //! distribution elsewhere (`rl::distill`). With `--rounds N` each later round drives the last
-//! round's student, adds its steps to the data and fits a fresh copy of the policy on it all.
+//! round's student, adds its steps to the data and fits a fresh copy of the policy on it all;
+//! each earlier round's student is written next to `--out` as `FILE-round<N>.safetensors`.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -133,7 +134,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
                 );
             }
         }
-        reports.push(serde_json::json!({ "round": round, "sets": collected.sets }));
+        let sets_json = serde_json::json!(collected.sets);
         data.samples.extend(collected.samples);
         data.sets.extend(collected.sets);
         let mut student = read(&bytes, name)?;
@@ -146,9 +147,14 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         })
         .map_err(|e| Failure::runtime(format!("distill: round {round}: {e}")))?;
         student_bytes = student.to_bytes().map_err(|e| Failure::runtime(format!("distill: {e}")))?;
-        if let Some(last) = reports.last_mut() {
-            last["epochs"] = serde_json::json!(epochs);
+        let mut report = serde_json::json!({ "round": round, "sets": sets_json, "epochs": epochs });
+        if round < rounds {
+            let path = round_path(out, round);
+            std::fs::write(&path, &student_bytes)
+                .map_err(|e| Failure::runtime(format!("distill: --out {}: {e}", path.display())))?;
+            report["out"] = serde_json::json!(path.display().to_string());
         }
+        reports.push(report);
         driver_bytes.clone_from(&student_bytes);
     }
     std::fs::write(out, &student_bytes)
@@ -190,4 +196,12 @@ fn read(bytes: &[u8], name: &str) -> Result<Checkpoint, Failure> {
     PolicySelector::from_bytes(bytes, name)
         .map_err(|e| Failure::usage(format!("distill: --policy {name}: {e}")))?;
     Ok(checkpoint)
+}
+
+/// `FILE.safetensors` → `FILE-round<N>.safetensors`, next to it: the student of an earlier round.
+fn round_path(out: &str, round: usize) -> std::path::PathBuf {
+    let out = std::path::Path::new(out);
+    let stem = out.file_stem().map_or_else(|| "student".into(), |s| s.to_string_lossy());
+    let ext = out.extension().map_or_else(|| "safetensors".into(), |e| e.to_string_lossy());
+    out.with_file_name(format!("{stem}-round{round}.{ext}"))
 }
