@@ -146,3 +146,19 @@ fn bad_samples_and_settings_are_refused_by_value() {
     let e = distill::record(&shipped(), &setup, &[contact_scenario(&setup)], 0.0, 1).unwrap_err();
     assert!(e.to_string().contains("shield horizon 0 s"), "{e}");
 }
+
+#[test]
+fn collecting_does_not_depend_on_the_thread_count() {
+    let track = overtake::track::shipped::shipped("oval").unwrap().unwrap();
+    let oval = Arc::new(Setup::new("oval", track, PlannerConfig::default()).unwrap());
+    let sets = [(Arc::clone(&oval), OpponentKind::Raceline), (oval, OpponentKind::Reactive)];
+    let one = distill::collect(&shipped(), &sets, 3, 11, 4.0, 1).unwrap();
+    let two = distill::collect(&shipped(), &sets, 3, 11, 4.0, 2).unwrap();
+    assert_eq!(one, two);
+    assert_eq!(one.sets.len(), 2);
+    assert_eq!(one.samples.len(), one.sets.iter().map(|s| s.steps).sum::<usize>());
+    assert_eq!(
+        one.samples.iter().filter(|s| s.intervened()).count(),
+        one.sets.iter().map(|s| s.interventions).sum::<usize>()
+    );
+}
