@@ -270,8 +270,8 @@ const CASES: &[Case] = &[
     case(&["distill", "--out", "{tmp}/d.safetensors", "--epochs", "0"], &["--epochs", "0"]),
     case(&["distill", "--out", "{tmp}/d.safetensors", "--rounds", "0"], &["--rounds", "0"]),
     case(
-        &["distill", "--out", "{tmp}/d.safetensors", "--intervention-weight", "-1"],
-        &["--intervention-weight", "-1"],
+        &["distill", "--out", "{tmp}/d.safetensors", "--foresight-weight", "-1"],
+        &["--foresight-weight", "-1"],
     ),
     case(
         &["distill", "--out", "{tmp}/d.safetensors", "--track", "{tmp}/missing.csv"],

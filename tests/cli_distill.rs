@@ -38,6 +38,9 @@ fn distill_reports_every_set_and_writes_a_loadable_policy() {
     assert!(sets.iter().all(|s| s["scenarios"] == 2 && s["steps"].as_u64().unwrap() > 100), "{json}");
     assert_eq!(json["samples"].as_u64().unwrap(), steps);
     assert_eq!(json["interventions"].as_u64().unwrap(), interventions);
+    let foreseen: u64 = sets.iter().map(|s| s["foreseen"].as_u64().unwrap()).sum();
+    assert_eq!(json["foreseen"].as_u64().unwrap(), foreseen);
+    assert!(foreseen >= interventions, "{json}");
     assert!(rounds.iter().all(|r| r["epochs"].as_array().unwrap().len() == 2), "{json}");
     assert_eq!(json["shield_s"], 4.0);
     assert_eq!(json["seed"], 11);

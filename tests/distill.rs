@@ -61,11 +61,21 @@ fn recording_the_shielded_policy_changes_no_choice_and_marks_the_interventions()
     assert!(!steps.is_empty() && steps.len() <= 5, "{steps:?}");
     let first_s = steps[0] as f64 * 0.35;
     assert!(first_s < contact_s && first_s > contact_s - 4.0 - 0.35, "{first_s} {contact_s}");
+    // Where it intervened, the policy's own set ran into a car and the shield's ran clear; every
+    // set was played wherever a car was near, and a contact was foreseen at more steps than the
+    // shield had to act on (a set other than the policy's would have run into the car).
+    for &i in &steps {
+        let c = &samples[i].contact_s;
+        assert!(c[samples[i].chosen].is_some() && c[samples[i].shielded].is_none(), "step {i}: {c:?}");
+    }
+    assert!(samples.iter().all(|s| s.contact_s.is_empty() || s.contact_s.len() == 3));
+    let foreseen = samples.iter().filter(|s| s.foreseen()).count();
+    assert!(foreseen > steps.len(), "{foreseen} foreseen, {} interventions", steps.len());
 }
 
 /// The shipped policy (a fresh one's near-uniform logits would tie everywhere), `rows` random
-/// observations in [-1, 1], and every `every`-th of them labelled by a "shield" with the set
-/// after the teacher's greedy one.
+/// observations in [-1, 1], and at every `every`-th of them a "shield" that foresaw a contact
+/// for the teacher's greedy set and took the next most probable one.
 fn synthetic(rows: usize, every: usize) -> (Checkpoint, Vec<Sample>) {
     let checkpoint = Checkpoint::from_bytes_unchecked(SHIPPED).unwrap();
     let (policy, spec) = (&checkpoint.policy, checkpoint.policy.spec());
@@ -74,8 +84,14 @@ fn synthetic(rows: usize, every: usize) -> (Checkpoint, Vec<Sample>) {
         .map(|i| {
             let obs: Vec<f32> = (0..spec.len()).map(|_| rng.uniform(-1.0, 1.0) as f32).collect();
             let chosen = policy.greedy(&obs);
-            let shielded = if i % every == 0 { (chosen + 1) % 3 } else { chosen };
-            Sample { obs, chosen, shielded }
+            if i % every != 0 {
+                return Sample { obs, chosen, shielded: chosen, contact_s: vec![None; 3] };
+            }
+            let p = policy.probabilities(&obs);
+            let shielded = (0..3).filter(|&a| a != chosen).max_by(|&a, &b| p[a].total_cmp(&p[b])).unwrap();
+            let mut contact_s = vec![None; 3];
+            contact_s[chosen] = Some(2.0);
+            Sample { obs, chosen, shielded, contact_s }
         })
         .collect();
     (checkpoint, samples)
@@ -95,6 +111,7 @@ fn fitting_takes_the_shields_set_where_it_intervened_and_keeps_the_teachers_else
     let (first, last) = (&logs[0], logs.last().unwrap());
     assert_eq!(logs.len(), 30);
     assert_eq!(last.shield_agreement, Some(1.0), "{last:?}");
+    assert_eq!(last.safe_share, Some(1.0), "{last:?}");
     // Random observations put many of the teacher's choices near a tie, so a few flip.
     assert!(last.teacher_agreement.unwrap() >= 0.9, "{last:?}");
     assert!(last.loss < 0.5 * first.loss, "{first:?} {last:?}");
@@ -103,7 +120,11 @@ fn fitting_takes_the_shields_set_where_it_intervened_and_keeps_the_teachers_else
     let mut once = Vec::new();
     let no_steps = DistillConfig { learning_rate: 1e-9, epochs: 1, ..DistillConfig::default() };
     distill::fit(&teacher.policy, &mut fresh.policy, &samples, &no_steps, |l| once.push(l.clone())).unwrap();
-    assert_eq!((once[0].shield_agreement, once[0].teacher_agreement), (Some(0.0), Some(1.0)), "{once:?}");
+    let start = &once[0];
+    assert_eq!(
+        (start.shield_agreement, start.safe_share, start.teacher_agreement),
+        (Some(0.0), Some(0.0), Some(1.0))
+    );
     // Each intervened step, one by one, now goes the shield's way.
     for s in samples.iter().filter(|s| s.intervened()) {
         assert_eq!(student.policy.greedy(&s.obs), s.shielded);
@@ -137,6 +158,10 @@ fn bad_samples_and_settings_are_refused_by_value() {
     let e = distill::fit(&teacher.policy, &mut student.policy, &samples, &config, |_| {}).unwrap_err();
     assert!(e.to_string().contains("sample 7") && e.to_string().contains("has 3"), "{e}");
     samples[7].shielded = 0;
+    samples[9].contact_s = vec![None; 2];
+    let e = distill::fit(&teacher.policy, &mut student.policy, &samples, &config, |_| {}).unwrap_err();
+    assert!(e.to_string().contains("sample 9") && e.to_string().contains("2 contact times"), "{e}");
+    samples[9].contact_s.clear();
     let zero = DistillConfig { epochs: 0, ..DistillConfig::default() };
     let e = distill::fit(&teacher.policy, &mut student.policy, &samples, &zero, |_| {}).unwrap_err();
     assert!(e.to_string().contains("epochs 0"), "{e}");

@@ -111,3 +111,20 @@ fn a_horizon_outside_its_range_is_refused_by_value() {
     }
     assert_eq!(Shield::new(Arc::new(PreferCd), 10.0).unwrap().horizon_s(), 10.0);
 }
+
+/// The shield's rule over a ranking with contact times: the first clear set, else the latest
+/// contact (the earlier ranked on a tie); it reads no entry past the first clear one.
+#[test]
+#[wasm_bindgen_test]
+fn the_rule_takes_the_first_clear_set_else_the_latest_contact() {
+    use overtake::sim::shield::choose;
+    let (nr, ag, cd) = ((0, WeightSet::NR), (1, WeightSet::AG), (2, WeightSet::CD));
+    assert_eq!(choose([(cd, Some(3.0)), (nr, None), (ag, None)]), Some(nr));
+    assert_eq!(choose([(cd, Some(3.0)), (nr, Some(5.5)), (ag, Some(4.0))]), Some(nr));
+    assert_eq!(choose([(cd, Some(5.5)), (nr, Some(5.5)), (ag, Some(4.0))]), Some(cd));
+    assert_eq!(choose([]), None);
+    let mut read = 0;
+    let lazy = [(ag, None), (cd, None)].into_iter().inspect(|_| read += 1);
+    assert_eq!(choose(lazy), Some(ag));
+    assert_eq!(read, 1);
+}

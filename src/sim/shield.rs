@@ -85,6 +85,45 @@ fn opponent_near(world: &World) -> bool {
     })
 }
 
+/// A set the inner selector ranked, and when the world played on with the ego holding it first
+/// touches a car (s of world time; `None`: it runs clear over the horizon).
+pub type Assessed = ((usize, WeightSet), Option<f64>);
+
+/// The shield's rule over a ranking whose contact times come in order: the first set that runs
+/// clear, or, when none does, the one whose contact comes latest (the earlier ranked on a tie).
+/// It stops reading at the first clear set, so a lazy iterator plays no set after it. `None`
+/// only for an empty ranking.
+pub fn choose(assessed: impl IntoIterator<Item = Assessed>) -> Option<(usize, WeightSet)> {
+    let mut latest: Option<((usize, WeightSet), f64)> = None;
+    for (choice, contact) in assessed {
+        match contact {
+            None => return Some(choice),
+            Some(t) if latest.is_none_or(|(_, best)| t > best) => latest = Some((choice, t)),
+            Some(_) => {}
+        }
+    }
+    latest.map(|(choice, _)| choice)
+}
+
+impl Shield {
+    /// Every set of the inner ranking with its contact time over the horizon, all of them played
+    /// (the shield itself stops at the first clear one); `None` when no opponent is near, where
+    /// the shield does not look.
+    pub fn assess(&self, world: &World) -> Option<Vec<Assessed>> {
+        if !opponent_near(world) {
+            return None;
+        }
+        let until_s = world.time_s() + self.horizon_s;
+        Some(
+            self.inner
+                .ranked(world)
+                .into_iter()
+                .map(|choice| (choice, world.collision_holding(choice.1, until_s)))
+                .collect(),
+        )
+    }
+}
+
 impl WeightSelector for Shield {
     /// The inner selector's choice, unless an opponent is near and holding it collides within
     /// the horizon: then the first set of the inner ranking that runs clear, or, when none
@@ -95,15 +134,8 @@ impl WeightSelector for Shield {
         }
         let ranked = self.inner.ranked(world);
         let until_s = world.time_s() + self.horizon_s;
-        let mut latest: Option<((usize, WeightSet), f64)> = None;
-        for &(index, weights) in &ranked {
-            match world.collision_holding(weights, until_s) {
-                None => return (index, weights),
-                Some(t) if latest.is_none_or(|(_, best)| t > best) => latest = Some(((index, weights), t)),
-                Some(_) => {}
-            }
-        }
-        latest.map_or(ranked[0], |(choice, _)| choice)
+        let played = ranked.iter().map(|&choice| (choice, world.collision_holding(choice.1, until_s)));
+        choose(played).unwrap_or(ranked[0])
     }
 
     fn name(&self) -> &str {

@@ -1,10 +1,10 @@
 //! `overtake distill [--policy FILE] --out FILE.safetensors [--track ID|FILE,…]
 //! [--opponents raceline,reactive] [--scenarios N] [--seed N] [--shield S] [--rounds N]
-//! [--epochs N] [--learning-rate X] [--intervention-weight W] [--threads N]
+//! [--epochs N] [--learning-rate X] [--foresight-weight W] [--threads N]
 //! [--prediction last-plan|current-plan|response] [--json]`: drives the policy behind the
 //! lookahead shield on campaign scenarios of our own tracks (default: the training tracks
 //! against both opponent kinds, seed 11, apart from validation's 7 and evaluation's 1), and
-//! trains a copy of it to take the shield's set where the shield intervened and its own
+//! trains a copy of it away from every set whose held play ran into a car and towards its own
 //! distribution elsewhere (`rl::distill`). With `--rounds N` each later round drives the last
 //! round's student, adds its steps to the data and fits a fresh copy of the policy on it all;
 //! each earlier round's student is written next to `--out` as `FILE-round<N>.safetensors`.
@@ -34,7 +34,7 @@ const SPEC: Spec = Spec {
         "rounds",
         "epochs",
         "learning-rate",
-        "intervention-weight",
+        "foresight-weight",
         "threads",
         "prediction",
     ],
@@ -73,10 +73,10 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             1e-9..=0.1,
             "a number",
         )?,
-        intervention_weight: parsed.parse_within(
+        foresight_weight: parsed.parse_within(
             "distill",
-            "intervention-weight",
-            defaults.intervention_weight,
+            "foresight-weight",
+            defaults.foresight_weight,
             0.0..=1e6,
             "a number",
         )?,
@@ -123,11 +123,12 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         for set in &collected.sets {
             if !json {
                 eprintln!(
-                    "round {round}: {} {}: {} scenarios, {} steps, {} interventions, {} collisions, {} overtakes",
+                    "round {round}: {} {}: {} scenarios, {} steps, {} with a foreseen contact, {} interventions, {} collisions, {} overtakes",
                     set.track,
                     set.opponent,
                     set.scenarios,
                     set.steps,
+                    set.foreseen,
                     set.interventions,
                     set.collisions,
                     set.overtakes
@@ -161,6 +162,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         .map_err(|e| Failure::runtime(format!("distill: --out {out}: {e}")))?;
     let wall_s = started.elapsed().as_secs_f64();
     let interventions = data.samples.iter().filter(|s| s.intervened()).count();
+    let foreseen = data.samples.iter().filter(|s| s.foreseen()).count();
     if json {
         let summary = serde_json::json!({
             "out": out,
@@ -173,6 +175,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "rounds": reports,
             "samples": data.samples.len(),
             "interventions": interventions,
+            "foreseen": foreseen,
             "config": config,
             "prediction": prediction.name(),
             "threads": threads,

@@ -6,6 +6,7 @@ use std::sync::{Arc, Mutex};
 use crate::planner::WeightSet;
 use crate::rl::{PolicySelector, RlError};
 use crate::sim::campaign::{self, CampaignSpec};
+use crate::sim::shield::choose;
 use crate::sim::{Metrics, Mode, OpponentKind, Scenario, Setup, Shield, WeightSelector, World};
 
 /// One planning step of the policy behind the shield.
@@ -17,12 +18,21 @@ pub struct Sample {
     pub chosen: usize,
     /// The set the shield let the ego take: `chosen` unless holding it ran into a car.
     pub shielded: usize,
+    /// Per set of the library, when the world played on with the ego holding it first touched
+    /// a car (s of world time; `None`: clear over the horizon). Empty when no car was near
+    /// enough for the shield to look.
+    pub contact_s: Vec<Option<f64>>,
 }
 
 impl Sample {
     /// Whether the shield took another set than the policy's.
     pub fn intervened(&self) -> bool {
         self.chosen != self.shielded
+    }
+
+    /// Whether the shield foresaw a contact for some set of the library here.
+    pub fn foreseen(&self) -> bool {
+        self.contact_s.iter().any(Option::is_some)
     }
 }
 
@@ -39,6 +49,8 @@ pub struct SetReport {
     pub steps: usize,
     /// Steps at which the shield took another set than the policy's.
     pub interventions: usize,
+    /// Steps at which holding some set of the library ran into a car within the horizon.
+    pub foreseen: usize,
     /// Scenarios that ended in a contact even behind the shield.
     pub collisions: usize,
     /// Overtakes completed, summed over the scenarios.
@@ -64,14 +76,22 @@ struct Recorder {
 impl WeightSelector for Recorder {
     fn select(&self, world: &World) -> (usize, WeightSet) {
         let obs = self.policy.observation(world);
-        let chosen = self.policy.select(world).0;
-        let choice = self.shield.select(world);
+        let own = self.policy.select(world);
+        // Every set is played, not only up to the first clear one as the shield does: the
+        // choice is the same, and the fit learns from each set that would have run into a car.
+        let (choice, contact_s) = match self.shield.assess(world) {
+            None => (own, Vec::new()),
+            Some(assessed) => {
+                let mut contact_s = vec![None; self.policy.library().len()];
+                for &((index, _), t) in &assessed {
+                    contact_s[index] = t;
+                }
+                (choose(assessed).unwrap_or(own), contact_s)
+            }
+        };
+        let sample = Sample { obs, chosen: own.0, shielded: choice.0, contact_s };
         // A poisoned lock means a step panicked, and the scenario's result is lost with it.
-        self.samples.lock().unwrap_or_else(|e| e.into_inner()).push(Sample {
-            obs,
-            chosen,
-            shielded: choice.0,
-        });
+        self.samples.lock().unwrap_or_else(|e| e.into_inner()).push(sample);
         choice
     }
 
@@ -102,12 +122,14 @@ pub fn collect(
             scenarios,
             steps: 0,
             interventions: 0,
+            foreseen: 0,
             collisions: 0,
             overtakes: 0,
         };
         for (samples, metrics) in record(policy, setup, &jobs, horizon_s, threads)? {
             report.steps += samples.len();
             report.interventions += samples.iter().filter(|s| s.intervened()).count();
+            report.foreseen += samples.iter().filter(|s| s.foreseen()).count();
             report.collisions += usize::from(metrics.collision);
             report.overtakes += metrics.overtakes();
             out.samples.extend(samples);

@@ -1,6 +1,7 @@
-//! Fitting a copy of the policy to the shield's choices: a KL divergence towards the shield's set
-//! where it intervened, and towards the teacher's own probabilities everywhere else, so the
-//! student changes where the shield saw a contact coming and nowhere it did not.
+//! Fitting a copy of the policy to what the shield foresaw: where holding some set ran into a
+//! car, a KL divergence towards the teacher's probabilities with those sets taken out (so its
+//! greedy choice there is the shield's); everywhere else towards the teacher's own
+//! probabilities, so the student changes where the shield saw a contact coming and nowhere else.
 
 use candle_core::{D, Device, Tensor};
 use candle_nn::{AdamW, Optimizer, ParamsAdamW};
@@ -22,9 +23,10 @@ pub struct DistillConfig {
     pub learning_rate: f64,
     /// Samples per gradient step.
     pub minibatch: usize,
-    /// Weight of an intervened step in the loss, against 1 for every other step: interventions
-    /// are a few per thousand steps, and without it the anchor drowns them.
-    pub intervention_weight: f32,
+    /// Weight of a step where some set ran into a car ([`Sample::foreseen`]) in the loss,
+    /// against 1 for every other step: such steps are a few in a hundred, and without it the
+    /// anchor drowns them.
+    pub foresight_weight: f32,
     /// Weight of the critic's squared distance to the teacher's values (keeps the value head
     /// usable for a later PPO fine-tune).
     pub value_coef: f32,
@@ -40,7 +42,7 @@ impl Default for DistillConfig {
             epochs: 8,
             learning_rate: 1e-4,
             minibatch: 256,
-            intervention_weight: 20.0,
+            foresight_weight: 20.0,
             value_coef: 0.1,
             max_grad_norm: 0.5,
             seed: 1,
@@ -59,26 +61,57 @@ pub struct EpochLog {
     /// Share of intervened steps where the student's greedy choice is the shield's (0–1;
     /// `None` without interventions).
     pub shield_agreement: Option<f64>,
-    /// Share of the other steps where the student's greedy choice is the teacher's (0–1).
+    /// Share of the steps with a foreseen contact and a set that ran clear where the student's
+    /// greedy choice is one that ran clear (0–1; `None` without such steps).
+    pub safe_share: Option<f64>,
+    /// Share of the steps without a foreseen contact where the student's greedy choice is the
+    /// teacher's (0–1).
     pub teacher_agreement: Option<f64>,
 }
 
-/// Greedy agreement of `policy` with the shield on intervened steps and with `teacher_choice`
-/// on the others.
-fn agreement(policy: &Policy, samples: &[Sample], teacher_choice: &[usize]) -> (Option<f64>, Option<f64>) {
-    let (mut shield, mut shield_n, mut teacher, mut teacher_n) = (0usize, 0usize, 0usize, 0usize);
+/// What the student is fitted to at one step: the teacher's probabilities with every set that
+/// ran into a car taken out and the rest rescaled, or the shield's set alone when nothing ran
+/// clear (or the teacher gave the clear sets no mass); the teacher's own without a foreseen
+/// contact.
+fn target(sample: &Sample, teacher_probs: &[f32]) -> Vec<f32> {
+    if !sample.foreseen() {
+        return teacher_probs.to_vec();
+    }
+    let clear: Vec<f32> = teacher_probs
+        .iter()
+        .zip(&sample.contact_s)
+        .map(|(&p, c)| if c.is_none() { p } else { 0.0 })
+        .collect();
+    let mass: f32 = clear.iter().sum();
+    if mass > 1e-6 {
+        clear.iter().map(|p| p / mass).collect()
+    } else {
+        (0..teacher_probs.len()).map(|a| if a == sample.shielded { 1.0 } else { 0.0 }).collect()
+    }
+}
+
+/// The greedy agreements of `policy` (see [`EpochLog`]): with the shield on intervened steps,
+/// with a clear set on foreseen steps that had one, with `teacher_choice` on the others.
+fn agreement(policy: &Policy, samples: &[Sample], teacher_choice: &[usize]) -> [Option<f64>; 3] {
+    let mut counts = [(0usize, 0usize); 3];
     for (s, &t) in samples.iter().zip(teacher_choice) {
         let g = policy.greedy(&s.obs);
+        let mut count = |k: usize, hit: bool| {
+            counts[k].0 += usize::from(hit);
+            counts[k].1 += 1;
+        };
         if s.intervened() {
-            shield_n += 1;
-            shield += usize::from(g == s.shielded);
+            count(0, g == s.shielded);
+        }
+        if s.foreseen() {
+            if s.contact_s.iter().any(Option::is_none) {
+                count(1, s.contact_s.get(g).is_some_and(Option::is_none));
+            }
         } else {
-            teacher_n += 1;
-            teacher += usize::from(g == t);
+            count(2, g == t);
         }
     }
-    let share = |k: usize, n: usize| (n > 0).then(|| k as f64 / n as f64);
-    (share(shield, shield_n), share(teacher, teacher_n))
+    counts.map(|(k, n)| (n > 0).then(|| k as f64 / n as f64))
 }
 
 /// Trains `student` (start it as a copy of `teacher`) on `samples` for `config.epochs` passes,
@@ -101,19 +134,22 @@ pub fn fit(
             config.epochs, config.minibatch
         )));
     }
-    if let Some((i, s)) = samples
-        .iter()
-        .enumerate()
-        .find(|(_, s)| s.obs.len() != obs_len || s.chosen >= actions || s.shielded >= actions)
-    {
+    let bad = |s: &Sample| {
+        s.obs.len() != obs_len
+            || s.chosen >= actions
+            || s.shielded >= actions
+            || !(s.contact_s.is_empty() || s.contact_s.len() == actions)
+    };
+    if let Some((i, s)) = samples.iter().enumerate().find(|(_, s)| bad(s)) {
         return Err(RlError::InvalidConfig(format!(
-            "sample {i} has {} features and actions {} / {}; the policy reads {obs_len} and has {actions}",
+            "sample {i} has {} features, actions {} / {} and {} contact times; the policy reads {obs_len} \
+             and has {actions} actions",
             s.obs.len(),
             s.chosen,
-            s.shielded
+            s.shielded,
+            s.contact_s.len()
         )));
     }
-    // Targets: the shield's set one-hot where it intervened, the teacher's distribution elsewhere.
     let mut targets = Vec::with_capacity(samples.len() * actions);
     let mut values = Vec::with_capacity(samples.len());
     let mut teacher_choice = Vec::with_capacity(samples.len());
@@ -121,17 +157,13 @@ pub fn fit(
         let logits = teacher.logits(&s.obs);
         teacher_choice.push(argmax(&logits));
         values.push(teacher.value(&s.obs));
-        if s.intervened() {
-            targets.extend((0..actions).map(|a| if a == s.shielded { 1.0f32 } else { 0.0 }));
-        } else {
-            targets.extend(softmax(&logits));
-        }
+        targets.extend(target(s, &softmax(&logits)));
     }
     // The targets' own entropy, so the loss is a KL divergence: 0 at the teacher itself.
     let entropies: Vec<f32> =
         targets.chunks(actions).map(|t| t.iter().filter(|&&p| p > 0.0).map(|&p| -p * p.ln()).sum()).collect();
     let weights: Vec<f32> =
-        samples.iter().map(|s| if s.intervened() { config.intervention_weight } else { 1.0 }).collect();
+        samples.iter().map(|s| if s.foreseen() { config.foresight_weight } else { 1.0 }).collect();
     let params = ParamsAdamW { lr: config.learning_rate, weight_decay: 0.0, ..ParamsAdamW::default() };
     let mut optimizer = AdamW::new(student.vars(), params)?;
     let mut rng = Rng::new(config.seed);
@@ -166,11 +198,12 @@ pub fn fit(
             optimizer.step(&grads)?;
         }
         student.refresh()?;
-        let (shield_agreement, teacher_agreement) = agreement(student, samples, &teacher_choice);
+        let [shield_agreement, safe_share, teacher_agreement] = agreement(student, samples, &teacher_choice);
         on_epoch(&EpochLog {
             epoch,
             loss: (sum / batches.max(1) as f64) as f32,
             shield_agreement,
+            safe_share,
             teacher_agreement,
         });
     }
