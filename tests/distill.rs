@@ -5,31 +5,26 @@
 
 use std::sync::Arc;
 
-use overtake::planner::PlannerConfig;
 use overtake::rl::PolicySelector;
 use overtake::rl::checkpoint::Checkpoint;
 use overtake::rl::distill::{self, DistillConfig, Sample};
-use overtake::sim::campaign::{self, CampaignSpec};
-use overtake::sim::{Mode, OpponentKind, Scenario, Setup, WeightSelector};
+use overtake::sim::campaign;
+use overtake::sim::{OpponentKind, Scenario, Setup, WeightSelector};
+
+#[path = "support/follower.rs"]
+mod follower;
+use follower::{follower_scenario, shipped_setup};
 
 const SHIPPED: &[u8] = include_bytes!("../www/policies/overtake-rl.safetensors");
 
 fn braking_park() -> Arc<Setup> {
-    let track = overtake::track::shipped::shipped("braking_park").unwrap().unwrap();
-    Arc::new(Setup::new("braking_park", track, PlannerConfig::default()).unwrap())
+    shipped_setup("braking_park")
 }
 
 /// Scenario 10 of Braking Park's 40-scenario follower campaign (seed 1): the shipped policy
 /// runs into the follower there, and behind the 4 s shield it does not (README, the shield).
 fn contact_scenario(setup: &Setup) -> Scenario {
-    let spec = CampaignSpec {
-        scenarios: 40,
-        seed: 1,
-        opponent: OpponentKind::Raceline,
-        modes: vec![Mode::Rl],
-        threads: 1,
-    };
-    campaign::scenario(setup, &spec, Mode::Rl, 10)
+    follower_scenario(setup, 10)
 }
 
 fn shipped() -> Arc<PolicySelector> {
@@ -174,8 +169,7 @@ fn bad_samples_and_settings_are_refused_by_value() {
 
 #[test]
 fn collecting_does_not_depend_on_the_thread_count() {
-    let track = overtake::track::shipped::shipped("oval").unwrap().unwrap();
-    let oval = Arc::new(Setup::new("oval", track, PlannerConfig::default()).unwrap());
+    let oval = shipped_setup("oval");
     let sets = [(Arc::clone(&oval), OpponentKind::Raceline), (oval, OpponentKind::Reactive)];
     let one = distill::collect(&shipped(), &sets, 3, 11, 4.0, 1).unwrap();
     let two = distill::collect(&shipped(), &sets, 3, 11, 4.0, 2).unwrap();

@@ -5,11 +5,13 @@
 
 use std::sync::{Arc, Mutex};
 
-use overtake::planner::{PlannerConfig, WeightSet};
-use overtake::sim::campaign::{self, CampaignSpec};
-use overtake::sim::{Mode, OpponentKind, Setup, Shield, WeightSelector, World};
+use overtake::planner::WeightSet;
+use overtake::sim::{Setup, Shield, WeightSelector, World};
 use wasm_bindgen_test::wasm_bindgen_test;
 
+#[path = "support/follower.rs"]
+mod follower;
+use follower::shipped_setup;
 #[path = "support/prefer_cd.rs"]
 mod prefer_cd;
 use prefer_cd::PreferCd;
@@ -38,21 +40,13 @@ impl WeightSelector for Foresight {
 }
 
 fn oval() -> Arc<Setup> {
-    let track = overtake::track::shipped::shipped("oval").unwrap().unwrap();
-    Arc::new(Setup::new("oval", track, PlannerConfig::default()).unwrap())
+    shipped_setup("oval")
 }
 
 /// Scenario 18 of the oval's 40-scenario follower campaign (seed 1), where CD runs into the
 /// raceline follower after 23.90 s.
 fn follower_scenario(setup: &Setup) -> overtake::sim::Scenario {
-    let spec = CampaignSpec {
-        scenarios: 40,
-        seed: 1,
-        opponent: OpponentKind::Raceline,
-        modes: vec![Mode::Rl],
-        threads: 1,
-    };
-    campaign::scenario(setup, &spec, Mode::Rl, 18)
+    follower::follower_scenario(setup, 18)
 }
 
 fn run(setup: &Arc<Setup>, selector: Arc<dyn WeightSelector>) -> World {
