@@ -2,7 +2,7 @@
 //! trait, an actor-critic policy with separate ego / opponent / track encoders, PPO training,
 //! safetensors checkpoints and CartPole as the sanity anchor. The racing part: the environment
 //! over the World, its observation and reward, training on the project's tracks, and the trained
-//! policy as the World's weight selector.
+//! policy as the World's weight selector, and distilling the lookahead shield into it.
 
 pub mod braking;
 pub mod cartpole;
