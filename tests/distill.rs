@@ -1,7 +1,8 @@
 //! Distilling the lookahead shield into the policy (`rl::distill`): recording the shielded
 //! policy changes none of its choices and marks the steps where the shield took another set;
 //! fitting moves the copy's greedy choice to the shield's set there and keeps the teacher's
-//! elsewhere, deterministically; bad samples are refused by value.
+//! elsewhere, deterministically (a golden file natively); bad samples are refused by value.
+//! Natively and in Node.
 
 use std::sync::Arc;
 
@@ -9,7 +10,8 @@ use overtake::rl::PolicySelector;
 use overtake::rl::checkpoint::Checkpoint;
 use overtake::rl::distill::{self, DistillConfig, Sample};
 use overtake::sim::campaign;
-use overtake::sim::{OpponentKind, Scenario, Setup, WeightSelector};
+use overtake::sim::{Scenario, Setup, WeightSelector};
+use wasm_bindgen_test::wasm_bindgen_test;
 
 #[path = "support/follower.rs"]
 mod follower;
@@ -32,6 +34,7 @@ fn shipped() -> Arc<PolicySelector> {
 }
 
 #[test]
+#[wasm_bindgen_test]
 fn recording_the_shielded_policy_changes_no_choice_and_marks_the_interventions() {
     let setup = braking_park();
     let sc = contact_scenario(&setup);
@@ -97,6 +100,7 @@ fn copy(checkpoint: &Checkpoint) -> Checkpoint {
 }
 
 #[test]
+#[wasm_bindgen_test]
 fn fitting_takes_the_shields_set_where_it_intervened_and_keeps_the_teachers_elsewhere() {
     let (teacher, samples) = synthetic(400, 50);
     let mut student = copy(&teacher);
@@ -127,6 +131,7 @@ fn fitting_takes_the_shields_set_where_it_intervened_and_keeps_the_teachers_else
 }
 
 #[test]
+#[wasm_bindgen_test]
 fn fitting_is_deterministic_for_a_seed() {
     let (teacher, samples) = synthetic(300, 30);
     let fit = |seed: u64| {
@@ -135,11 +140,22 @@ fn fitting_is_deterministic_for_a_seed() {
         distill::fit(&teacher.policy, &mut student.policy, &samples, &config, |_| {}).unwrap();
         student.to_bytes().unwrap()
     };
-    assert_eq!(fit(3), fit(3));
-    assert_ne!(fit(3), fit(4));
+    let a = fit(3);
+    assert_eq!(a, fit(3));
+    assert_ne!(a, fit(4));
+    // A golden file natively. Candle's training arithmetic (its SIMD matrix products) differs
+    // in wasm, as PPO's does (`tests/ppo_cartpole.rs`), so Node checks the repeat only; a
+    // fitted checkpoint then drives the same bits in both (the inference path is plain Rust).
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let mut digest = overtake::sim::Digest::new();
+        digest.write(&a);
+        assert_eq!(digest.hex(), "544e617cf25025cb");
+    }
 }
 
 #[test]
+#[wasm_bindgen_test]
 fn bad_samples_and_settings_are_refused_by_value() {
     let (teacher, mut samples) = synthetic(20, 5);
     let mut student = copy(&teacher);
@@ -167,9 +183,12 @@ fn bad_samples_and_settings_are_refused_by_value() {
     assert!(e.to_string().contains("shield horizon 0 s"), "{e}");
 }
 
+// Threads: native only.
+#[cfg(not(target_arch = "wasm32"))]
 #[test]
 fn collecting_does_not_depend_on_the_thread_count() {
     let oval = shipped_setup("oval");
+    use overtake::sim::OpponentKind;
     let sets = [(Arc::clone(&oval), OpponentKind::Raceline), (oval, OpponentKind::Reactive)];
     let one = distill::collect(&shipped(), &sets, 3, 11, 4.0, 1).unwrap();
     let two = distill::collect(&shipped(), &sets, 3, 11, 4.0, 2).unwrap();
