@@ -60,9 +60,8 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     let seed: u64 = parsed.parse_or("seed", DEFAULT_SEED, "a whole number")?;
     let rounds = parsed.parse_within("distill", "rounds", 1, 1..=20, "a whole number")?;
     let threads = output::threads(&parsed, "distill")?;
-    let horizon_s =
-        inputs::shield_horizon(Some(parsed.value("shield").unwrap_or("4")), "--shield", "distill")?
-            .unwrap_or(overtake::sim::shield::DEFAULT_HORIZON_S);
+    let horizon_s = inputs::shield_horizon(parsed.value("shield"), "--shield", "distill")?
+        .unwrap_or(overtake::sim::shield::DEFAULT_HORIZON_S);
     let defaults = DistillConfig::default();
     let config = DistillConfig {
         epochs: parsed.parse_within("distill", "epochs", defaults.epochs, 1..=1000, "a whole number")?,
