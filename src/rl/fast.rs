@@ -171,6 +171,12 @@ impl FastNet {
     pub fn value(&self, obs: &[f32]) -> f32 {
         self.head(&self.vf, self.features(obs))[0]
     }
+
+    /// The logits and the value of one observation, from one pass of the encoders.
+    pub fn logits_and_value(&self, obs: &[f32]) -> (Vec<f32>, f32) {
+        let features = self.features(obs);
+        (self.head(&self.pi, features.clone()), self.head(&self.vf, features)[0])
+    }
 }
 
 /// A numerically safe softmax (max subtracted first).

@@ -358,6 +358,12 @@ impl Policy {
         argmax(&self.fast.logits(obs))
     }
 
+    /// Logits and the critic's value of one observation, on the fast path with one pass of the
+    /// encoders. Panics if `obs.len() != spec.len()`.
+    pub fn logits_and_value(&self, obs: &[f32]) -> (Vec<f32>, f32) {
+        self.fast.logits_and_value(obs)
+    }
+
     /// The critic's value of one observation, on the fast path.
     pub fn value(&self, obs: &[f32]) -> f32 {
         self.fast.value(obs)

@@ -68,6 +68,13 @@ impl PolicySelector {
         observe_as(world, &self.spec)
     }
 
+    /// The greedy set for an observation of the policy's layout ([`PolicySelector::observation`]):
+    /// what [`WeightSelector::select`] takes in the world it was observed in.
+    pub fn choose(&self, obs: &[f32]) -> (usize, WeightSet) {
+        let index = self.policy.greedy(obs).min(self.library.len() - 1);
+        (index, self.library[index].weights)
+    }
+
     /// The policy itself.
     pub fn policy(&self) -> &Policy {
         &self.policy
@@ -81,8 +88,7 @@ impl PolicySelector {
 
 impl WeightSelector for PolicySelector {
     fn select(&self, world: &World) -> (usize, WeightSet) {
-        let index = self.policy.greedy(&observe_as(world, &self.spec)).min(self.library.len() - 1);
-        (index, self.library[index].weights)
+        self.choose(&observe_as(world, &self.spec))
     }
 
     fn name(&self) -> &str {

@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use overtake::rl::PolicySelector;
 use overtake::rl::checkpoint::Checkpoint;
-use overtake::rl::distill::{self, Collected, DistillConfig, EpochLog};
+use overtake::rl::distill::{self, DistillConfig, EpochLog, Sample};
 use overtake::sim::{OpponentKind, Setup};
 
 use crate::args::{self, Spec};
@@ -84,7 +84,12 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     };
     let prediction = inputs::prediction(parsed.value("prediction"), "distill")?;
     let (bytes, name) = inputs::policy_bytes(parsed.value("policy"), "distill")?;
-    let teacher = read(&bytes, name)?;
+    // Read and checked once (a racing layout, one weight set per action); each round's student
+    // starts as a fresh copy of these bytes.
+    let teacher = Arc::new(
+        PolicySelector::from_bytes(&bytes, name)
+            .map_err(|e| Failure::usage(format!("distill: --policy {name}: {e}")))?,
+    );
     let mut opponents = Vec::new();
     let kinds = parsed.value("opponents").unwrap_or("raceline,reactive");
     for kind in kinds.split(',') {
@@ -107,15 +112,11 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     }
     let json = parsed.flag("json");
     let started = Instant::now();
-    let mut data = Collected::default();
-    let mut driver_bytes = bytes.clone();
+    let mut samples: Vec<Sample> = Vec::new();
+    let mut driver = Arc::clone(&teacher);
     let mut reports = Vec::new();
     let mut student_bytes = Vec::new();
     for round in 1..=rounds {
-        let driver = Arc::new(
-            PolicySelector::from_bytes(&driver_bytes, name)
-                .map_err(|e| Failure::runtime(format!("distill: round {round}: {e}")))?,
-        );
         let collected =
             distill::collect(&driver, &sets, scenarios, seed + round as u64 - 1, horizon_s, threads)
                 .map_err(|e| Failure::runtime(format!("distill: round {round}: {e}")))?;
@@ -135,11 +136,11 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             }
         }
         let sets_json = serde_json::json!(collected.sets);
-        data.samples.extend(collected.samples);
-        data.sets.extend(collected.sets);
-        let mut student = read(&bytes, name)?;
+        samples.extend(collected.samples);
+        let mut student = Checkpoint::from_bytes_unchecked(&bytes)
+            .map_err(|e| Failure::runtime(format!("distill: round {round}: {e}")))?;
         let mut epochs: Vec<EpochLog> = Vec::new();
-        distill::fit(&teacher.policy, &mut student.policy, &data.samples, &config, |log| {
+        distill::fit(teacher.policy(), &mut student.policy, &samples, &config, |log| {
             if !json {
                 eprintln!("{}", serde_json::to_string(log).unwrap_or_default());
             }
@@ -155,13 +156,18 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             report["out"] = serde_json::json!(path.display().to_string());
         }
         reports.push(report);
-        driver_bytes.clone_from(&student_bytes);
+        if round < rounds {
+            driver = Arc::new(
+                PolicySelector::from_bytes(&student_bytes, name)
+                    .map_err(|e| Failure::runtime(format!("distill: round {round}: {e}")))?,
+            );
+        }
     }
     std::fs::write(out, &student_bytes)
         .map_err(|e| Failure::runtime(format!("distill: --out {out}: {e}")))?;
     let wall_s = started.elapsed().as_secs_f64();
-    let interventions = data.samples.iter().filter(|s| s.intervened()).count();
-    let foreseen = data.samples.iter().filter(|s| s.foreseen()).count();
+    let interventions = samples.iter().filter(|s| s.intervened()).count();
+    let foreseen = samples.iter().filter(|s| s.foreseen()).count();
     if json {
         let summary = serde_json::json!({
             "out": out,
@@ -172,7 +178,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "seed": seed,
             "shield_s": horizon_s,
             "rounds": reports,
-            "samples": data.samples.len(),
+            "samples": samples.len(),
             "interventions": interventions,
             "foreseen": foreseen,
             "config": config,
@@ -184,20 +190,10 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     } else {
         println!(
             "distilled the {horizon_s} s shield into {name} from {} steps ({interventions} interventions) in {wall_s:.0} s: {out}",
-            data.samples.len()
+            samples.len()
         );
     }
     Ok(())
-}
-
-/// The checkpoint in `bytes`, its errors naming `--policy` and `name`.
-fn read(bytes: &[u8], name: &str) -> Result<Checkpoint, Failure> {
-    let checkpoint = Checkpoint::from_bytes_unchecked(bytes)
-        .map_err(|e| Failure::usage(format!("distill: --policy {name}: {e}")))?;
-    // The selector's checks (a racing layout, one weight set per action) apply to the teacher too.
-    PolicySelector::from_bytes(bytes, name)
-        .map_err(|e| Failure::usage(format!("distill: --policy {name}: {e}")))?;
-    Ok(checkpoint)
 }
 
 /// `FILE.safetensors` → `FILE-round<N>.safetensors`, next to it: the student of an earlier round.

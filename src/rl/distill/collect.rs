@@ -69,14 +69,14 @@ pub struct Collected {
 /// The shielded policy of one scenario, keeping its steps.
 struct Recorder {
     policy: Arc<PolicySelector>,
-    shield: Shield,
+    shield: Arc<Shield>,
     samples: Mutex<Vec<Sample>>,
 }
 
 impl WeightSelector for Recorder {
     fn select(&self, world: &World) -> (usize, WeightSet) {
         let obs = self.policy.observation(world);
-        let own = self.policy.select(world);
+        let own = self.policy.choose(&obs);
         // Every set is played, not only up to the first clear one as the shield does: the
         // choice is the same, and the fit learns from each set that would have run into a car.
         let (choice, contact_s) = match self.shield.assess(world) {
@@ -149,26 +149,19 @@ pub fn record(
     horizon_s: f64,
     threads: usize,
 ) -> Result<Vec<(Vec<Sample>, Metrics)>, RlError> {
-    crate::sim::shield::check_horizon(horizon_s).map_err(RlError::InvalidConfig)?;
+    let inner: Arc<dyn WeightSelector> = Arc::clone(policy) as Arc<dyn WeightSelector>;
+    let shield = Arc::new(Shield::new(inner, horizon_s).map_err(RlError::InvalidConfig)?);
     let runs = crate::sim::pool::map_in_order(scenarios, threads, |sc| {
-        let inner: Arc<dyn WeightSelector> = Arc::clone(policy) as Arc<dyn WeightSelector>;
         let recorder = Arc::new(Recorder {
             policy: Arc::clone(policy),
-            shield: Shield::new(inner, horizon_s)?,
+            shield: Arc::clone(&shield),
             samples: Mutex::new(Vec::new()),
         });
         let selector: Arc<dyn WeightSelector> = Arc::clone(&recorder) as Arc<dyn WeightSelector>;
         let mut world = World::for_mode(Arc::clone(setup), sc, Some(&selector))?;
         world.run();
-        let metrics = world.metrics.clone();
-        drop(world);
-        drop(selector);
-        let samples = Arc::try_unwrap(recorder)
-            .map_err(|_| "the recording selector is still shared after the run".to_owned())?
-            .samples
-            .into_inner()
-            .unwrap_or_else(|e| e.into_inner());
-        Ok::<_, String>((samples, metrics))
+        let samples = std::mem::take(&mut *recorder.samples.lock().unwrap_or_else(|e| e.into_inner()));
+        Ok::<_, String>((samples, world.metrics))
     })
     .map_err(RlError::InvalidConfig)?;
     runs.into_iter().map(|r| r.map_err(RlError::InvalidConfig)).collect()

@@ -154,9 +154,9 @@ pub fn fit(
     let mut values = Vec::with_capacity(samples.len());
     let mut teacher_choice = Vec::with_capacity(samples.len());
     for s in samples {
-        let logits = teacher.logits(&s.obs);
+        let (logits, value) = teacher.logits_and_value(&s.obs);
         teacher_choice.push(argmax(&logits));
-        values.push(teacher.value(&s.obs));
+        values.push(value);
         targets.extend(target(s, &softmax(&logits)));
     }
     // The targets' own entropy, so the loss is a KL divergence: 0 at the teacher itself.
@@ -187,8 +187,8 @@ pub fn fit(
             let logp = candle_nn::ops::log_softmax(&logits, D::Minus1)?;
             let ce = (Tensor::from_vec(t, (k, actions), dev)? * logp)?.sum(1)?.neg()?;
             let kl = (ce - Tensor::from_vec(h, k, dev)?)?;
-            let w = Tensor::from_vec(w, k, dev)?;
-            let policy_loss = ((kl * &w)?.sum_all()? / f64::from(w.sum_all()?.to_scalar::<f32>()?))?;
+            let w_sum = f64::from(w.iter().sum::<f32>());
+            let policy_loss = ((kl * Tensor::from_vec(w, k, dev)?)?.sum_all()? / w_sum)?;
             let value_loss = (value - Tensor::from_vec(v, k, dev)?)?.sqr()?.mean_all()?;
             let total = (policy_loss + (value_loss * f64::from(config.value_coef))?)?;
             sum += f64::from(total.to_scalar::<f32>()?);
