@@ -213,6 +213,12 @@ const CASES: &[Case] = &[
         &["--init", "garbage.bin"],
     ),
     case(&["train", "--out", "{tmp}/p.safetensors", "--learning-rate", "0"], &["--learning-rate", "0"]),
+    case(&["train", "--out", "{tmp}/p.safetensors", "--shield", "4"], &["--shield", "--shield-penalty"]),
+    case(&["train", "--out", "{tmp}/p.safetensors", "--shield-penalty", "-1"], &["--shield-penalty", "-1"]),
+    case(
+        &["train", "--out", "{tmp}/p.safetensors", "--shield-penalty", "2", "--shield", "12"],
+        &["--shield", "`12`", "(0, 10]"],
+    ),
     case(&["train", "--out", "{tmp}/p.safetensors", "--learning-rate", "fast"], &["--learning-rate", "fast"]),
     case(
         &["train", "--out", "{tmp}/p.safetensors", "--closeness-penalty", "-1"],

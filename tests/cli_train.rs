@@ -88,6 +88,7 @@ fn init_fine_tunes_a_checkpoint_and_names_it_in_the_summary() {
     assert_eq!(summary["braking_starts"], 0.0);
     assert_eq!(summary["learning_rate"], 3e-4);
     assert_eq!(summary["obs_version"], 1);
+    assert!(summary["shield_s"].is_null() && summary["shield_penalty"].is_null());
     let tuned = dir.join("tuned.safetensors");
     let base_arg = base.display().to_string();
     let summary = train(
@@ -131,6 +132,16 @@ fn init_fine_tunes_a_checkpoint_and_names_it_in_the_summary() {
     assert!(moved < 0.25 * apart, "fine-tune moved {moved}, another seed is {apart} away");
     let v2 = dir.join("v2.safetensors");
     assert_eq!(train(&v2, &["--obs-version", "2"])["obs_version"], 2);
+    // Behind the training shield: its horizon (default 4 s) and penalty in the summary, and the
+    // share of replaced steps in every log line.
+    let shielded = dir.join("shielded.safetensors");
+    let summary = train(&shielded, &["--shield-penalty", "2.5"]);
+    assert_eq!((summary["shield_s"].as_f64(), summary["shield_penalty"].as_f64()), (Some(4.0), Some(2.5)));
+    let log = std::fs::read_to_string(dir.join("shielded.jsonl")).unwrap();
+    for line in log.lines() {
+        let rate = serde_json::from_str::<serde_json::Value>(line).unwrap()["shield_rate"].as_f64();
+        assert!(rate.is_some_and(|r| (0.0..=1.0).contains(&r)), "{line}");
+    }
     assert_eq!(load(&v2).policy.spec(), overtake::rl::observation::RACE_SPEC_V2);
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -83,7 +83,7 @@ impl Env for CartPole {
             reward: 1.0,
             terminated,
             truncated,
-            info: StepInfo { success: truncated && !terminated, collision: terminated },
+            info: StepInfo { success: truncated && !terminated, collision: terminated, shielded: false },
         }
     }
 }

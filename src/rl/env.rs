@@ -9,6 +9,9 @@ pub struct StepInfo {
     pub success: bool,
     /// The episode ended in a collision.
     pub collision: bool,
+    /// This step's chosen action was replaced by a training shield (meaningful every step; the
+    /// racing environment's [`super::race_env::TrainingShield`], false elsewhere).
+    pub shielded: bool,
 }
 
 /// What one environment step returns.

@@ -24,6 +24,10 @@ pub struct UpdateLog {
     pub success_rate: Option<f32>,
     /// Fraction of those episodes flagged `collision`.
     pub collision_rate: Option<f32>,
+    /// Fraction of this rollout's steps whose chosen action a training shield replaced (0
+    /// without one; `train --shield-penalty`).
+    #[serde(default)]
+    pub shield_rate: f32,
     /// Mean policy entropy over the minibatches, nats.
     pub entropy: f32,
     /// Mean approximate KL(old ‖ new) over the minibatches.

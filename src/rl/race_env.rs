@@ -8,6 +8,11 @@
 //! overtake succeeds once the ego is 15 m ahead of the opponent (rewarded then, once; the episode
 //! goes on); a collision or the ego off the track is a failure and ends the episode (terminal);
 //! otherwise it is truncated after [`RaceEnvConfig::max_steps`].
+//!
+//! With a [`TrainingShield`] every step near an opponent plays the chosen set ahead first, as the
+//! evaluation's lookahead shield does; a choice that runs into a car is charged a penalty and
+//! replaced by a set that runs clear, so the agent learns of the danger at the step it chose it,
+//! and the episode goes on (shielded RL with punishment, after Alshiekh et al. 2018).
 
 use std::sync::Arc;
 
@@ -18,6 +23,7 @@ use super::{Env, ObsSpec, StepInfo, Transition};
 use crate::planner::WeightSet;
 use crate::rng::Rng;
 use crate::sim::campaign::scenario_at;
+use crate::sim::shield::{check_horizon, choose, opponent_near};
 use crate::sim::{End, EventKind, Mode, OVERTAKE_AHEAD_M, OpponentKind, Scenario, Setup, World};
 
 /// A named weight set the agent can pick.
@@ -55,6 +61,21 @@ pub struct RaceEnvConfig {
     pub braking_starts: f64,
     /// The observation layout's version (one of [`RACE_SPECS`]; default [`OBS_VERSION`]).
     pub obs_version: u32,
+    /// A lookahead shield over the agent's choices in training (`None`: off, the default).
+    pub shield: Option<TrainingShield>,
+}
+
+/// The training shield: near an opponent (as [`crate::sim::shield::opponent_near`] says) the
+/// chosen set is held in a copy of the world for `horizon_s`; if that copy touches a car, the
+/// step's reward loses `penalty` and the ego takes the first other set of the library (in library
+/// order) that runs clear, or the one whose contact comes latest.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrainingShield {
+    /// How far ahead a choice is played, s (in (0, [`crate::sim::shield::MAX_HORIZON_S`]]).
+    pub horizon_s: f64,
+    /// Reward taken off a step whose chosen set runs into a car (≥ 0, in reward units: the
+    /// failure penalty's).
+    pub penalty: f64,
 }
 
 /// The raceline speed drop (m/s) that makes a braking zone for [`RaceEnvConfig::braking_starts`].
@@ -71,6 +92,7 @@ impl Default for RaceEnvConfig {
             respawn: false,
             braking_starts: 0.0,
             obs_version: OBS_VERSION,
+            shield: None,
         }
     }
 }
@@ -106,6 +128,12 @@ impl RaceEnv {
         }
         if !(0.0..=1.0).contains(&config.braking_starts) {
             return Err(format!("braking_starts is {}, expected a share in 0–1", config.braking_starts));
+        }
+        if let Some(shield) = config.shield {
+            check_horizon(shield.horizon_s).map_err(|e| format!("shield: {e}"))?;
+            if !(shield.penalty.is_finite() && shield.penalty >= 0.0) {
+                return Err(format!("shield penalty is {}, expected a number ≥ 0", shield.penalty));
+            }
         }
         let spec = race_spec(config.obs_version).ok_or_else(|| {
             let known: Vec<String> = RACE_SPECS.iter().map(|s| s.version.to_string()).collect();
@@ -189,6 +217,23 @@ impl RaceEnv {
         })
     }
 
+    /// The training shield's check of the step's choice `chosen` (the ego has planned with it):
+    /// whether holding it runs into a car within `horizon_s`; if it does, the ego re-plans
+    /// with the set [`choose`] takes over the library (`chosen` first, then library order).
+    fn shield(&self, world: &mut World, chosen: usize, horizon_s: f64) -> bool {
+        let until_s = world.time_s() + horizon_s;
+        let Some(contact) = world.collision_holding_planned(until_s) else { return false };
+        let library = &self.config.library;
+        let first = ((chosen, library[chosen].weights), Some(contact));
+        let others = (0..library.len()).filter(|&i| i != chosen).map(|i| {
+            world.set_ego_weights(library[i].weights);
+            ((i, library[i].weights), world.collision_holding_planned(until_s))
+        });
+        let pick = choose(std::iter::once(first).chain(others)).map_or(chosen, |(i, _)| i);
+        world.set_ego_weights(library[pick].weights);
+        true
+    }
+
     fn outcome(&self, world: &World, events_before: usize) -> Outcome {
         let failed = world.end == Some(End::Collision)
             || world.events[events_before..]
@@ -224,9 +269,13 @@ impl Env for RaceEnv {
     }
 
     fn step(&mut self, action: usize) -> Transition {
-        let weights = self.config.library[action.min(self.config.library.len() - 1)].weights;
+        let chosen = action.min(self.config.library.len() - 1);
         let mut world = self.world.take().expect("reset before step");
-        world.set_ego_weights(weights);
+        world.set_ego_weights(self.config.library[chosen].weights);
+        let shielded = match self.config.shield {
+            Some(shield) if opponent_near(&world) => self.shield(&mut world, chosen, shield.horizon_s),
+            _ => false,
+        };
         let fallback = world.ego().plan.as_ref().is_some_and(|p| p.fallback.is_some());
         let events_before = world.events.len();
         world.step();
@@ -252,12 +301,20 @@ impl Env for RaceEnv {
         // learned to overvalue them and drive into collisions.
         let terminated = outcome == Outcome::Failure;
         let truncated = !terminated && (self.steps >= self.config.max_steps || world.end.is_some());
+        let penalty = match (shielded, self.config.shield) {
+            (true, Some(shield)) => shield.penalty,
+            _ => 0.0,
+        };
         let transition = Transition {
             obs: observe_as(&world, &self.spec),
-            reward: terms.total() as f32,
+            reward: (terms.total() - penalty) as f32,
             terminated,
             truncated,
-            info: StepInfo { success: self.overtakes > 0, collision: world.end == Some(End::Collision) },
+            info: StepInfo {
+                success: self.overtakes > 0,
+                collision: world.end == Some(End::Collision),
+                shielded,
+            },
         };
         self.world = Some(world);
         transition

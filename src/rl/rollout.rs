@@ -37,6 +37,8 @@ pub(crate) struct Segment {
     /// The observation after the last step (value bootstrapped when the rollout cuts an episode).
     pub last_obs: Vec<f32>,
     pub episodes: Vec<Episode>,
+    /// Steps whose action a training shield replaced.
+    pub shielded: usize,
 }
 
 impl<E: Env> Worker<E> {
@@ -56,6 +58,7 @@ impl<E: Env> Worker<E> {
             seg.rewards.push(tr.reward);
             seg.terminated.push(tr.terminated);
             seg.done.push(tr.done());
+            seg.shielded += usize::from(tr.info.shielded);
             self.ep_return += tr.reward as f64;
             self.ep_len += 1;
             if tr.done() {

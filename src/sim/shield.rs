@@ -75,8 +75,8 @@ pub fn check_horizon(horizon_s: f64) -> Result<(), String> {
 }
 
 /// Whether any opponent is within [`WATCH_AHEAD_M`] ahead of the ego or [`WATCH_BEHIND_M`]
-/// behind it.
-fn opponent_near(world: &World) -> bool {
+/// behind it: where a shield looks.
+pub fn opponent_near(world: &World) -> bool {
     let line = world.setup().ego_reference.line();
     let ego_s = world.ego().state.s;
     world.cars.iter().skip(1).any(|car| {

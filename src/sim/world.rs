@@ -560,6 +560,25 @@ impl World {
         world.metrics.collision_time_s.filter(|_| world.metrics.collision)
     }
 
+    /// In a driven world whose ego has planned this step ([`World::set_ego_weights`], before
+    /// [`World::step`]): a copy that goes on from here with the ego holding its current weights,
+    /// run until `until_s` (s, world time) or its end. Returns the copy's collision time (s), or
+    /// `None` if it ran clear. As [`World::collision_holding`], the copy is the world's own
+    /// future under that choice, to the bit; this is the check the training shield
+    /// (`rl::race_env`) makes between steps, where `collision_holding` is the one a selector
+    /// makes inside a step's planning.
+    pub fn collision_holding_planned(&self, until_s: f64) -> Option<f64> {
+        let mut world = self.clone();
+        world.selector = None;
+        world.selection = None;
+        world.trace = None;
+        world.ego_detail = Detail::Choice;
+        while world.end.is_none() && world.time_s() < until_s - 1e-9 {
+            world.step();
+        }
+        world.metrics.collision_time_s.filter(|_| world.metrics.collision)
+    }
+
     /// Plans the ego's current step against the others' predictions; with
     /// [`PredictionKind::Response`], then again against those and the answers of the reactive
     /// opponents near it to the plan it made first.

@@ -1,19 +1,24 @@
 //! `overtake train --track FILE|ID[,…] [--steps N] [--envs N] [--seed N] [--threads N]
 //! [--respawn] [--episode-steps N] [--failure-penalty X] [--save-every N] [--init FILE]
 //! [--learning-rate X] [--closeness-penalty X] [--braking-starts F] --out FILE.safetensors
-//! [--log FILE.jsonl] [--prediction last-plan|current-plan|response] [--obs-version 1|2] [--json]`: trains the RL behaviour selector with PPO on the given tracks
+//! [--log FILE.jsonl] [--prediction last-plan|current-plan|response] [--obs-version 1|2]
+//! [--shield-penalty X [--shield S]] [--json]`: trains the RL behaviour selector with PPO on the given tracks
 //! (default: the project's own training tracks) and writes the checkpoint, and with
 //! `--save-every` a snapshot `FILE-<env steps>.safetensors` each time another N env steps are done. `--init` fine-tunes a checkpoint instead of starting
 //! from fresh weights. `--braking-starts F` starts that share of the episodes 80–300 m before a
 //! braking zone instead of anywhere on the lap. `--prediction` is how the cars of the training
 //! worlds predict the others. `--obs-version 2` trains on observations that add the opponent's
 //! lateral speed and acceleration (`rl::observation`); the default is version 1's layout.
+//! `--shield-penalty X` trains behind a lookahead shield of `--shield S` seconds (default 4): a
+//! choice that runs into a car within S s when held costs X and is replaced
+//! (`rl::race_env::TrainingShield`).
 
 use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
 
 use overtake::rl::checkpoint::Checkpoint;
+use overtake::rl::race_env::TrainingShield;
 use overtake::rl::training::{RaceSession, RaceTraining};
 
 use crate::args::{self, Spec};
@@ -38,6 +43,8 @@ const SPEC: Spec = Spec {
         "braking-starts",
         "prediction",
         "obs-version",
+        "shield-penalty",
+        "shield",
     ],
     flags: &["json", "respawn"],
 };
@@ -95,6 +102,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
         versions[0]..=versions[versions.len() - 1],
         "a whole number",
     )?;
+    let shield = training_shield(&parsed)?;
     let init = parsed.value("init").map(read_init).transpose()?;
     let mut setups = Vec::new();
     let mut ids = Vec::new();
@@ -118,6 +126,7 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
     training.env.reward.closeness = closeness;
     training.env.braking_starts = braking_starts;
     training.env.obs_version = obs_version;
+    training.env.shield = shield;
     let started = Instant::now();
     let json = parsed.flag("json");
     let mut write_error = None;
@@ -180,12 +189,32 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "snapshots": snapshots,
             "init": init_summary,
             "learning_rate": training.ppo.learning_rate,
+            "shield_s": shield.map(|s| s.horizon_s),
+            "shield_penalty": shield.map(|s| s.penalty),
         });
         println!("{summary}");
     } else {
         println!("trained {} steps on {} in {wall_s:.0} s: {out}", checkpoint.env_steps, ids.join(", "));
     }
     Ok(())
+}
+
+/// The training shield of `--shield-penalty X` and `--shield S` (default
+/// [`overtake::sim::shield::DEFAULT_HORIZON_S`]); `--shield` alone is an error, since a shield
+/// without a penalty would only hide the danger from the agent.
+fn training_shield(parsed: &args::Parsed) -> Result<Option<TrainingShield>, Failure> {
+    let horizon_s = inputs::shield_horizon(parsed.value("shield"), "--shield", "train")?;
+    if parsed.value("shield-penalty").is_none() {
+        return match horizon_s {
+            Some(_) => Err(Failure::usage(
+                "train: --shield needs --shield-penalty X (the cost of a choice the shield replaces)",
+            )),
+            None => Ok(None),
+        };
+    }
+    let penalty = parsed.parse_within("train", "shield-penalty", 0.0, 0.0..=MAX_PENALTY, "a number")?;
+    let horizon_s = horizon_s.unwrap_or(overtake::sim::shield::DEFAULT_HORIZON_S);
+    Ok(Some(TrainingShield { horizon_s, penalty }))
 }
 
 /// The `--init` checkpoint at `path` as (path, hash, checkpoint), read before the tracks are
