@@ -546,18 +546,11 @@ impl World {
     /// selector and draws its respawns from its own copy of the world's generator, so it is the
     /// world's own future under that choice, to the bit.
     pub fn collision_holding(&self, weights: WeightSet, until_s: f64) -> Option<f64> {
-        let mut world = self.clone();
-        world.selector = None;
-        world.selection = None;
-        world.trace = None;
-        world.ego_detail = Detail::Choice;
+        let mut world = self.lookahead_copy();
         world.cars[0].weights = weights;
         let predictions = world.opponent_predictions();
         world.plan_selected(&predictions);
-        while world.end.is_none() && world.time_s() < until_s - 1e-9 {
-            world.step();
-        }
-        world.metrics.collision_time_s.filter(|_| world.metrics.collision)
+        world.contact_until(until_s)
     }
 
     /// In a driven world whose ego has planned this step ([`World::set_ego_weights`], before
@@ -568,15 +561,26 @@ impl World {
     /// (`rl::race_env`) makes between steps, where `collision_holding` is the one a selector
     /// makes inside a step's planning.
     pub fn collision_holding_planned(&self, until_s: f64) -> Option<f64> {
+        self.lookahead_copy().contact_until(until_s)
+    }
+
+    /// A copy to look ahead in: no selector (the ego holds its weights), no selection or trace,
+    /// and the ego planning as a choice, whatever detail the page asked of this world.
+    fn lookahead_copy(&self) -> World {
         let mut world = self.clone();
         world.selector = None;
         world.selection = None;
         world.trace = None;
         world.ego_detail = Detail::Choice;
-        while world.end.is_none() && world.time_s() < until_s - 1e-9 {
-            world.step();
+        world
+    }
+
+    /// Steps until `until_s` (s, world time) or the end; the collision time if it collided.
+    fn contact_until(mut self, until_s: f64) -> Option<f64> {
+        while self.end.is_none() && self.time_s() < until_s - 1e-9 {
+            self.step();
         }
-        world.metrics.collision_time_s.filter(|_| world.metrics.collision)
+        self.metrics.collision_time_s.filter(|_| self.metrics.collision)
     }
 
     /// Plans the ego's current step against the others' predictions; with
