@@ -312,11 +312,7 @@ impl<E: Env> Trainer<E> {
             mean_length: mean(&|e| e.len as f32),
             success_rate: mean(&|e| f32::from(u8::from(e.success))),
             collision_rate: mean(&|e| f32::from(u8::from(e.collision))),
-            shield_rate: {
-                let steps: usize = segments.iter().map(|s| s.actions.len()).sum();
-                let shielded: usize = segments.iter().map(|s| s.shielded).sum();
-                (shielded as f64 / steps.max(1) as f64) as f32
-            },
+            shield_rate: segments.iter().map(|s| s.shielded).sum::<usize>() as f32 / batch as f32,
             policy_loss: m(0),
             value_loss: m(1),
             entropy: m(2),

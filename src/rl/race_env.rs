@@ -301,10 +301,7 @@ impl Env for RaceEnv {
         // learned to overvalue them and drive into collisions.
         let terminated = outcome == Outcome::Failure;
         let truncated = !terminated && (self.steps >= self.config.max_steps || world.end.is_some());
-        let penalty = match (shielded, self.config.shield) {
-            (true, Some(shield)) => shield.penalty,
-            _ => 0.0,
-        };
+        let penalty = self.config.shield.filter(|_| shielded).map_or(0.0, |s| s.penalty);
         let transition = Transition {
             obs: observe_as(&world, &self.spec),
             reward: (terms.total() - penalty) as f32,
