@@ -279,6 +279,7 @@ const CASES: &[Case] = &[
         &["distill", "--out", "{tmp}/d.safetensors", "--foresight-weight", "-1"],
         &["--foresight-weight", "-1"],
     ),
+    case(&["distill", "--out", "{tmp}/d.safetensors", "--logit-anchor", "nan"], &["--logit-anchor", "nan"]),
     case(
         &["distill", "--out", "{tmp}/d.safetensors", "--track", "{tmp}/missing.csv"],
         &["--track", "missing.csv"],

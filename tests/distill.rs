@@ -130,6 +130,53 @@ fn fitting_takes_the_shields_set_where_it_intervened_and_keeps_the_teachers_else
     }
 }
 
+/// The mean over `samples` without a foreseen contact of the mean squared difference between
+/// the student's and the teacher's mean-centred logits (nats²).
+fn centred_logit_gap(teacher: &Checkpoint, student: &Checkpoint, samples: &[Sample]) -> f64 {
+    let centred = |z: Vec<f32>| {
+        let mean = z.iter().sum::<f32>() / z.len() as f32;
+        z.into_iter().map(move |x| f64::from(x - mean))
+    };
+    let (mut sum, mut n) = (0.0, 0usize);
+    for s in samples.iter().filter(|s| !s.foreseen()) {
+        let t = centred(teacher.policy.logits_and_value(&s.obs).0);
+        let u = centred(student.policy.logits_and_value(&s.obs).0);
+        sum += t.zip(u).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / 3.0;
+        n += 1;
+    }
+    sum / n as f64
+}
+
+#[test]
+#[wasm_bindgen_test]
+fn the_logit_anchor_keeps_the_teachers_logits_where_the_shield_saw_nothing() {
+    let (teacher, samples) = synthetic(400, 50);
+    let fitted = |logit_anchor: f32| {
+        let mut student = copy(&teacher);
+        let config =
+            DistillConfig { epochs: 30, learning_rate: 1e-3, logit_anchor, ..DistillConfig::default() };
+        let mut last = None;
+        distill::fit(&teacher.policy, &mut student.policy, &samples, &config, |l| last = Some(l.clone()))
+            .unwrap();
+        (centred_logit_gap(&teacher, &student, &samples), last.unwrap())
+    };
+    let (free_gap, free) = fitted(0.0);
+    let (held_gap, held) = fitted(10.0);
+    // Natively 5.0e-3 against 7.3e-2 nats²: the anchor holds the unforeseen steps' logits 14
+    // times closer to the teacher's, and flips fewer of its choices there (0.969 against 0.952).
+    assert!(held_gap < 0.1 * free_gap, "anchored {held_gap:.2e} nats², free {free_gap:.2e}");
+    assert!(held.teacher_agreement > free.teacher_agreement, "{free:?} {held:?}");
+    // Every foreseen step still goes to a clear set, and the shield's own set wins at 7 of the 8
+    // interventions against all 8 without the anchor: the price of holding the rest.
+    assert_eq!((free.safe_share, held.safe_share), (Some(1.0), Some(1.0)), "{free:?} {held:?}");
+    assert_eq!(free.shield_agreement, Some(1.0), "{free:?}");
+    assert!(held.shield_agreement >= Some(0.75), "{held:?}");
+    let mut student = copy(&teacher);
+    let bad = DistillConfig { logit_anchor: -1.0, ..DistillConfig::default() };
+    let e = distill::fit(&teacher.policy, &mut student.policy, &samples, &bad, |_| {}).unwrap_err();
+    assert!(e.to_string().contains("logit anchor -1"), "{e}");
+}
+
 #[test]
 #[wasm_bindgen_test]
 fn fitting_is_deterministic_for_a_seed() {

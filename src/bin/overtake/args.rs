@@ -55,8 +55,10 @@ impl Parsed {
     {
         let value = self.parse_or(name, default, what)?;
         if !range.contains(&value) {
+            // The text as typed where there is one (`nan`, not the parsed `NaN`).
+            let shown = self.value(name).map_or_else(|| value.to_string(), str::to_string);
             return Err(format!(
-                "{command}: --{name} {value} must be within {}..={}",
+                "{command}: --{name} {shown} must be within {}..={}",
                 range.start(),
                 range.end()
             ));

@@ -1,6 +1,6 @@
 //! `overtake distill [--policy FILE] --out FILE.safetensors [--track ID|FILE,…]
 //! [--opponents raceline,reactive] [--scenarios N] [--seed N] [--shield S] [--rounds N]
-//! [--epochs N] [--learning-rate X] [--foresight-weight W] [--threads N]
+//! [--epochs N] [--learning-rate X] [--foresight-weight W] [--logit-anchor W] [--threads N]
 //! [--prediction last-plan|current-plan|response] [--json]`: drives the policy behind the
 //! lookahead shield on campaign scenarios of our own tracks (default: the training tracks
 //! against both opponent kinds, seed 11, apart from validation's 7 and evaluation's 1), and
@@ -35,6 +35,7 @@ const SPEC: Spec = Spec {
         "epochs",
         "learning-rate",
         "foresight-weight",
+        "logit-anchor",
         "threads",
         "prediction",
     ],
@@ -76,6 +77,13 @@ pub fn main(argv: &[String]) -> Result<(), Failure> {
             "distill",
             "foresight-weight",
             defaults.foresight_weight,
+            0.0..=1e6,
+            "a number",
+        )?,
+        logit_anchor: parsed.parse_within(
+            "distill",
+            "logit-anchor",
+            defaults.logit_anchor,
             0.0..=1e6,
             "a number",
         )?,

@@ -76,7 +76,7 @@ commands:
                                                 rank policies on our own tracks, name the best
   distill [--policy FILE] --out FILE.safetensors [--track FILE|ID,...] [--opponents raceline,reactive]
       [--scenarios N] [--seed N] [--shield S] [--rounds N] [--epochs N] [--learning-rate X]
-      [--foresight-weight W] [--threads N] [--prediction last-plan|current-plan|response] [--json]
+      [--foresight-weight W] [--logit-anchor W] [--threads N] [--prediction last-plan|current-plan|response] [--json]
                                                 teach the policy the lookahead shield's choices
   raceline --track FILE [--vehicle FILE] --out FILE.json
                                                 optimise the raceline, write a track file caching it

@@ -27,6 +27,12 @@ pub struct DistillConfig {
     /// against 1 for every other step: such steps are a few in a hundred, and without it the
     /// anchor drowns them.
     pub foresight_weight: f32,
+    /// Weight of the logit anchor: at every step without a foreseen contact, the mean squared
+    /// distance between the student's logits and the teacher's, each taken relative to its own
+    /// mean (the softmax ignores a common shift), in nats². The KL anchor alone hardly holds the
+    /// teacher's near ties (a small gap costs a small KL), so a fit tips them; this term charges
+    /// a gap's change alike at a tie and far from one. 0 leaves it out.
+    pub logit_anchor: f32,
     /// Weight of the critic's squared distance to the teacher's values (keeps the value head
     /// usable for a later PPO fine-tune).
     pub value_coef: f32,
@@ -43,6 +49,7 @@ impl Default for DistillConfig {
             learning_rate: 1e-4,
             minibatch: 256,
             foresight_weight: 20.0,
+            logit_anchor: 0.0,
             value_coef: 0.1,
             max_grad_norm: 0.5,
             seed: 1,
@@ -56,7 +63,7 @@ pub struct EpochLog {
     /// Pass number, from 1.
     pub epoch: usize,
     /// Mean minibatch loss: the weighted KL divergence from the targets to the student's
-    /// distribution (nats; 0 when it matches them) plus the value term.
+    /// distribution (nats; 0 when it matches them) plus the logit anchor and the value term.
     pub loss: f32,
     /// Share of intervened steps where the student's greedy choice is the shield's (0–1;
     /// `None` without interventions).
@@ -88,6 +95,29 @@ fn target(sample: &Sample, teacher_probs: &[f32]) -> Vec<f32> {
     } else {
         (0..teacher_probs.len()).map(|a| if a == sample.shielded { 1.0 } else { 0.0 }).collect()
     }
+}
+
+/// The summed logit anchor of a minibatch (see [`DistillConfig::logit_anchor`]): over its steps
+/// without a foreseen contact, the mean over actions of the squared difference of the student's
+/// and the teacher's mean-centred logits.
+fn logit_anchor(
+    logits: &Tensor,
+    idx: &[usize],
+    samples: &[Sample],
+    teacher_logits: &[f32],
+    actions: usize,
+) -> candle_core::Result<Tensor> {
+    let dev = logits.device();
+    let (k, mut t, mut m) =
+        (idx.len(), Vec::with_capacity(idx.len() * actions), Vec::with_capacity(idx.len()));
+    for &i in idx {
+        t.extend_from_slice(&teacher_logits[i * actions..(i + 1) * actions]);
+        m.push(if samples[i].foreseen() { 0.0f32 } else { 1.0 });
+    }
+    let centred = |z: &Tensor| z.broadcast_sub(&z.mean_keepdim(1)?);
+    let teacher = Tensor::from_vec(t, (k, actions), dev)?;
+    let gap = (centred(logits)? - centred(&teacher)?)?.sqr()?.mean(1)?;
+    (gap * Tensor::from_vec(m, k, dev)?)?.sum_all()
 }
 
 /// The greedy agreements of `policy` (see [`EpochLog`]): with the shield on intervened steps,
@@ -128,6 +158,12 @@ pub fn fit(
     if student.spec() != teacher.spec() || student.actions() != actions {
         return Err(RlError::InvalidConfig("the student's spec or action count is not the teacher's".into()));
     }
+    if !(config.logit_anchor.is_finite() && config.logit_anchor >= 0.0) {
+        return Err(RlError::InvalidConfig(format!(
+            "distill needs a logit anchor weight ≥ 0 (logit anchor {})",
+            config.logit_anchor
+        )));
+    }
     if config.epochs == 0 || config.minibatch == 0 {
         return Err(RlError::InvalidConfig(format!(
             "distill needs epochs and minibatch ≥ 1 (epochs {}, minibatch {})",
@@ -153,8 +189,10 @@ pub fn fit(
     let mut targets = Vec::with_capacity(samples.len() * actions);
     let mut values = Vec::with_capacity(samples.len());
     let mut teacher_choice = Vec::with_capacity(samples.len());
+    let mut teacher_logits = Vec::with_capacity(samples.len() * actions);
     for s in samples {
         let (logits, value) = teacher.logits_and_value(&s.obs);
+        teacher_logits.extend_from_slice(&logits);
         teacher_choice.push(argmax(&logits));
         values.push(value);
         targets.extend(target(s, &softmax(&logits)));
@@ -190,7 +228,11 @@ pub fn fit(
             let w_sum = f64::from(w.iter().sum::<f32>());
             let policy_loss = ((kl * Tensor::from_vec(w, k, dev)?)?.sum_all()? / w_sum)?;
             let value_loss = (value - Tensor::from_vec(v, k, dev)?)?.sqr()?.mean_all()?;
-            let total = (policy_loss + (value_loss * f64::from(config.value_coef))?)?;
+            let mut total = (policy_loss + (value_loss * f64::from(config.value_coef))?)?;
+            if config.logit_anchor > 0.0 {
+                let anchor = logit_anchor(&logits, idx, samples, &teacher_logits, actions)?;
+                total = (total + (anchor * (f64::from(config.logit_anchor) / w_sum))?)?;
+            }
             sum += f64::from(total.to_scalar::<f32>()?);
             batches += 1;
             let mut grads = total.backward()?;
