@@ -105,6 +105,11 @@ fn campaign_prints_rows_with_the_contract_fields() {
             assert!(row[field].is_number(), "{field}: {row}");
         }
         assert!(row.get("mean_overtake_time_s").is_some());
+        // The Wilson interval of 0, 1 or 2 contacts in 2 scenarios brackets the share.
+        let ci: Vec<f64> =
+            row["collision_ci95_pct"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        let rate = row["collision_rate"].as_f64().unwrap();
+        assert!(ci.len() == 2 && ci[0] <= rate && rate <= ci[1] && ci[1] - ci[0] > 50.0, "{row}");
     }
     assert_eq!(out["scales"], overtake::planner::CostScales::default().to_text());
     let table = overtake(&[

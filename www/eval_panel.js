@@ -12,13 +12,21 @@ const SEED = 1;
 const COLUMNS = [
   ['Mode', 'mode', (v) => v],
   ['Collision [%]', 'collision_rate', (v) => v.toFixed(1)],
+  // A handful of contacts in a few hundred scenarios is a wide range of true rates.
+  ['95 % interval [%]', 'collision_ci95_pct', ([low, high]) => `${low.toFixed(1)}–${high.toFixed(1)}`],
   ['Time [s]', 'mean_overtake_time_s', (v) => (v === null ? '—' : v.toFixed(1))],
   ['Overtakes/lap', 'overtakes_per_lap', (v) => v.toFixed(2)],
   ['Fallback steps', 'fallback_steps', (v) => String(v)],
 ];
-/** CSV columns: the `campaign --json` field names. */
+/** CSV columns: the `campaign --json` field names, the interval's two ends last. */
 const CSV_FIELDS = ['mode', 'scenarios', 'collision_rate', 'mean_overtake_time_s', 'overtakes_per_lap',
-  'fallback_steps'];
+  'fallback_steps', 'collision_ci95_low_pct', 'collision_ci95_high_pct'];
+/** A row's CSV value of `field`: the interval's ends are its two entries. */
+const csvValue = (row, field) => {
+  if (field === 'collision_ci95_low_pct') return row.collision_ci95_pct[0];
+  if (field === 'collision_ci95_high_pct') return row.collision_ci95_pct[1];
+  return row[field];
+};
 
 /** One CSV cell: quoted when it holds a separator, quote or line break. */
 const csvCell = (v) => {
@@ -172,7 +180,7 @@ export function setupEvalPanel($, { trackId, policy, shield }) {
   });
   el.csv.addEventListener('click', () => {
     if (!last) return;
-    const lines = [CSV_FIELDS.join(','), ...last.rows.map((r) => CSV_FIELDS.map((f) => csvCell(r[f])).join(','))];
+    const lines = [CSV_FIELDS.join(','), ...last.rows.map((r) => CSV_FIELDS.map((f) => csvCell(csvValue(r, f))).join(','))];
     // A shielded campaign's file says so in its name, as its caption does.
     const shielded = last.shieldS ? `-shield${last.shieldS}` : '';
     download(`${lines.join('\n')}\n`,

@@ -91,6 +91,7 @@ mod tests {
             scenarios: 100,
             collisions: collision_rate as usize,
             collision_rate,
+            collision_ci95_pct: [0.0, 100.0],
             mean_overtake_time_s: time,
             overtakes_per_lap: 1.0,
             overtakes: 100,

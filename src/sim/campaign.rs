@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use super::scenario::{EgoStart, Mode, OpponentKind, OpponentStart, Scenario};
 use super::world::{spawn_offset, spawn_speed};
-use super::{Metrics, Setup, WeightSelector, World};
+use super::{Metrics, Setup, WeightSelector, World, confidence};
 use crate::rng::Rng;
 
 /// The paper's number of scenarios per campaign.
@@ -44,6 +44,9 @@ pub struct Row {
     pub collisions: usize,
     /// Share of scenarios with a collision, % (0-100).
     pub collision_rate: f64,
+    /// Wilson score 95 % interval of that share, % (0–100; [`confidence::wilson_ci95_pct`]):
+    /// 1 contact in 260 scenarios is any true rate from 0.07 to 2.15 %.
+    pub collision_ci95_pct: [f64; 2],
     /// Mean duration of the completed overtakes, s (`null` with none).
     pub mean_overtake_time_s: Option<f64>,
     /// Completed overtakes per scenario (each one lap long).
@@ -148,6 +151,7 @@ pub fn row(mode: &Mode, outcomes: &[Outcome]) -> Row {
         scenarios,
         collisions,
         collision_rate: if scenarios == 0 { 0.0 } else { 100.0 * collisions as f64 / scenarios as f64 },
+        collision_ci95_pct: confidence::wilson_ci95_pct(collisions, scenarios),
         mean_overtake_time_s: mean(&times),
         overtakes_per_lap: if scenarios == 0 { 0.0 } else { times.len() as f64 / scenarios as f64 },
         overtakes: times.len(),

@@ -4,6 +4,7 @@ pub mod bench_fixture;
 pub mod campaign;
 mod car;
 pub mod collision;
+pub mod confidence;
 mod digest;
 pub mod evaluation;
 pub mod finite;

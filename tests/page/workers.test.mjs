@@ -136,10 +136,16 @@ test('a campaign in the worker gives the native CLI rows while the race animates
     [...tr.children].map((td) => td.textContent)));
   assert.deepEqual(cells.map((c) => c[0]), ['nr', 'rl']);
   assert.equal(cells[0][1], cli.rows[0].collision_rate.toFixed(1));
+  const [low, high] = cli.rows[0].collision_ci95_pct;
+  assert.equal(cells[0][2], `${low.toFixed(1)}–${high.toFixed(1)}`);
+  assert.ok(low <= cli.rows[0].collision_rate && cli.rows[0].collision_rate <= high && high - low > 50,
+    `2 scenarios leave a wide interval: ${low}–${high}`);
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#eval-csv')]);
   assert.equal(download.suggestedFilename(), 'overtake-campaign-oval-raceline-2.csv');
   const csv = readFileSync(await download.path(), 'utf8').trim().split('\n');
-  assert.equal(csv[0], 'mode,scenarios,collision_rate,mean_overtake_time_s,overtakes_per_lap,fallback_steps');
+  assert.equal(csv[0], 'mode,scenarios,collision_rate,mean_overtake_time_s,overtakes_per_lap,fallback_steps,'
+    + 'collision_ci95_low_pct,collision_ci95_high_pct');
+  assert.deepEqual(csv[1].split(',').slice(6).map(Number), cli.rows[0].collision_ci95_pct);
   assert.equal(csv[1].split(',')[0], 'nr');
   assert.equal(Number(csv[1].split(',')[2]), cli.rows[0].collision_rate);
   console.log(`evaluate: ${state.mean_scenario_ms.toFixed(0)} ms per scenario (oval, raceline, nr and rl)`);
