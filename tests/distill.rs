@@ -141,7 +141,8 @@ fn centred_logit_gap(teacher: &Checkpoint, student: &Checkpoint, samples: &[Samp
     for s in samples.iter().filter(|s| !s.foreseen()) {
         let t = centred(teacher.policy.logits_and_value(&s.obs).0);
         let u = centred(student.policy.logits_and_value(&s.obs).0);
-        sum += t.zip(u).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / 3.0;
+        let squares: Vec<f64> = t.zip(u).map(|(a, b)| (a - b).powi(2)).collect();
+        sum += squares.iter().sum::<f64>() / squares.len() as f64;
         n += 1;
     }
     sum / n as f64

@@ -18,15 +18,13 @@ const COLUMNS = [
   ['Overtakes/lap', 'overtakes_per_lap', (v) => v.toFixed(2)],
   ['Fallback steps', 'fallback_steps', (v) => String(v)],
 ];
-/** CSV columns: the `campaign --json` field names, the interval's two ends last. */
-const CSV_FIELDS = ['mode', 'scenarios', 'collision_rate', 'mean_overtake_time_s', 'overtakes_per_lap',
-  'fallback_steps', 'collision_ci95_low_pct', 'collision_ci95_high_pct'];
-/** A row's CSV value of `field`: the interval's ends are its two entries. */
-const csvValue = (row, field) => {
-  if (field === 'collision_ci95_low_pct') return row.collision_ci95_pct[0];
-  if (field === 'collision_ci95_high_pct') return row.collision_ci95_pct[1];
-  return row[field];
-};
+/** CSV columns: header and value, the `campaign --json` fields by name, the interval's two ends last. */
+const CSV_COLUMNS = [
+  ...['mode', 'scenarios', 'collision_rate', 'mean_overtake_time_s', 'overtakes_per_lap', 'fallback_steps']
+    .map((field) => [field, (row) => row[field]]),
+  ['collision_ci95_low_pct', (row) => row.collision_ci95_pct[0]],
+  ['collision_ci95_high_pct', (row) => row.collision_ci95_pct[1]],
+];
 
 /** One CSV cell: quoted when it holds a separator, quote or line break. */
 const csvCell = (v) => {
@@ -180,7 +178,8 @@ export function setupEvalPanel($, { trackId, policy, shield }) {
   });
   el.csv.addEventListener('click', () => {
     if (!last) return;
-    const lines = [CSV_FIELDS.join(','), ...last.rows.map((r) => CSV_FIELDS.map((f) => csvCell(csvValue(r, f))).join(','))];
+    const lines = [CSV_COLUMNS.map(([header]) => header).join(','),
+      ...last.rows.map((r) => CSV_COLUMNS.map(([, value]) => csvCell(value(r))).join(','))];
     // A shielded campaign's file says so in its name, as its caption does.
     const shielded = last.shieldS ? `-shield${last.shieldS}` : '';
     download(`${lines.join('\n')}\n`,

@@ -29,7 +29,8 @@ pub struct DistillConfig {
     pub foresight_weight: f32,
     /// Weight of the logit anchor: at every step without a foreseen contact, the mean squared
     /// distance between the student's logits and the teacher's, each taken relative to its own
-    /// mean (the softmax ignores a common shift), in nats². The KL anchor alone hardly holds the
+    /// mean (the softmax ignores a common shift), in nats², weighted 1 per step and normalised
+    /// by the minibatch's total step weight as the KL term is. The KL anchor alone hardly holds the
     /// teacher's near ties (a small gap costs a small KL), so a fit tips them; this term charges
     /// a gap's change alike at a tie and far from one. 0 leaves it out.
     pub logit_anchor: f32,
@@ -98,22 +99,20 @@ fn target(sample: &Sample, teacher_probs: &[f32]) -> Vec<f32> {
 }
 
 /// The summed logit anchor of a minibatch (see [`DistillConfig::logit_anchor`]): over its steps
-/// without a foreseen contact, the mean over actions of the squared difference of the student's
-/// and the teacher's mean-centred logits.
+/// without a foreseen contact (`unforeseen` 1, else 0), the mean over actions of the squared
+/// difference of the student's and the teacher's mean-centred logits.
 fn logit_anchor(
     logits: &Tensor,
     idx: &[usize],
-    samples: &[Sample],
+    unforeseen: &[f32],
     teacher_logits: &[f32],
     actions: usize,
 ) -> candle_core::Result<Tensor> {
     let dev = logits.device();
-    let (k, mut t, mut m) =
-        (idx.len(), Vec::with_capacity(idx.len() * actions), Vec::with_capacity(idx.len()));
-    for &i in idx {
-        t.extend_from_slice(&teacher_logits[i * actions..(i + 1) * actions]);
-        m.push(if samples[i].foreseen() { 0.0f32 } else { 1.0 });
-    }
+    let k = idx.len();
+    let t: Vec<f32> =
+        idx.iter().flat_map(|&i| &teacher_logits[i * actions..(i + 1) * actions]).copied().collect();
+    let m: Vec<f32> = idx.iter().map(|&i| unforeseen[i]).collect();
     let centred = |z: &Tensor| z.broadcast_sub(&z.mean_keepdim(1)?);
     let teacher = Tensor::from_vec(t, (k, actions), dev)?;
     let gap = (centred(logits)? - centred(&teacher)?)?.sqr()?.mean(1)?;
@@ -202,6 +201,7 @@ pub fn fit(
         targets.chunks(actions).map(|t| t.iter().filter(|&&p| p > 0.0).map(|&p| -p * p.ln()).sum()).collect();
     let weights: Vec<f32> =
         samples.iter().map(|s| if s.foreseen() { config.foresight_weight } else { 1.0 }).collect();
+    let unforeseen: Vec<f32> = samples.iter().map(|s| if s.foreseen() { 0.0 } else { 1.0 }).collect();
     let params = ParamsAdamW { lr: config.learning_rate, weight_decay: 0.0, ..ParamsAdamW::default() };
     let mut optimizer = AdamW::new(student.vars(), params)?;
     let mut rng = Rng::new(config.seed);
@@ -230,7 +230,7 @@ pub fn fit(
             let value_loss = (value - Tensor::from_vec(v, k, dev)?)?.sqr()?.mean_all()?;
             let mut total = (policy_loss + (value_loss * f64::from(config.value_coef))?)?;
             if config.logit_anchor > 0.0 {
-                let anchor = logit_anchor(&logits, idx, samples, &teacher_logits, actions)?;
+                let anchor = logit_anchor(&logits, idx, &unforeseen, &teacher_logits, actions)?;
                 total = (total + (anchor * (f64::from(config.logit_anchor) / w_sum))?)?;
             }
             sum += f64::from(total.to_scalar::<f32>()?);
